@@ -1,0 +1,52 @@
+#pragma once
+// Impact laws: small pure functions of (state, params), no loops, no I/O.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>  // cross(), used by draw_tangential_kick
+#include <random>
+
+namespace syncseg::core {
+
+/// Bead velocity v after hitting a plate moving at u with restitution ε:
+/// the relative velocity reverses and shrinks by ε, v' - u = -ε (v - u).
+constexpr double plate_impact_velocity(double v, double u, double eps) noexcept {
+  return (1.0 + eps) * u - eps * v;
+}
+
+using Vec3 = Eigen::Vector3d;
+
+struct PairVelocities {
+  Vec3 first;
+  Vec3 second;
+};
+
+/// Two equal beads colliding, `normal` the unit vector from the first bead's centre
+/// to the second's. The normal relative velocity reverses and shrinks by ε; the
+/// tangential relative velocity changes by `tangential_kick` (the roughness model:
+/// zero for smooth beads). Momentum is conserved exactly for any kick, because the
+/// beads' masses are equal and the kick is shared with opposite signs.
+/// The kick's component along the normal is ignored.
+inline PairVelocities pair_impact(const Vec3& v1, const Vec3& v2, const Vec3& normal, double eps,
+                                  const Vec3& tangential_kick = Vec3::Zero()) noexcept {
+  const double approach = (v1 - v2).dot(normal);  // > 0 when the beads approach
+  const Vec3 dv_normal = (0.5 * (1.0 + eps) * approach) * normal;
+  const Vec3 kick = tangential_kick - tangential_kick.dot(normal) * normal;
+  return {v1 - dv_normal - 0.5 * kick, v2 + dv_normal + 0.5 * kick};
+}
+
+/// A Gaussian kick to the tangential relative velocity, isotropic in the plane
+/// perpendicular to `normal`, standard deviation `sigma` per tangential component.
+template <class Rng>
+Vec3 draw_tangential_kick(const Vec3& normal, double sigma, Rng& rng) {
+  if (sigma == 0.0) return Vec3::Zero();
+  std::normal_distribution<double> gauss(0.0, sigma);
+  // An orthonormal pair (t1, t2) spanning the tangent plane.
+  const Vec3 helper = std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 t1 = normal.cross(helper).normalized();
+  const Vec3 t2 = normal.cross(t1);
+  const double a = gauss(rng);
+  const double b = gauss(rng);
+  return a * t1 + b * t2;
+}
+
+}  // namespace syncseg::core

@@ -1,0 +1,107 @@
+#include "syncseg/core/params.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace syncseg::core {
+namespace {
+
+std::string describe(const std::string& name, double value, const std::string& allowed) {
+  std::ostringstream out;
+  out.precision(17);
+  out << name << " = " << value << " is out of range: allowed " << allowed;
+  return out.str();
+}
+
+std::string number(double x) {
+  std::ostringstream out;
+  out.precision(17);
+  out << x;
+  return out.str();
+}
+
+}  // namespace
+
+ParameterError::ParameterError(std::string name, double value, std::string allowed)
+    : std::invalid_argument(describe(name, value, allowed)),
+      name_(std::move(name)),
+      value_(value),
+      allowed_(std::move(allowed)) {}
+
+void require_finite(const std::string& name, double value) {
+  if (!std::isfinite(value)) throw ParameterError(name, value, "a finite number");
+}
+
+void require_positive(const std::string& name, double value) {
+  if (!std::isfinite(value) || !(value > 0.0)) throw ParameterError(name, value, "> 0 (finite)");
+}
+
+void require_non_negative(const std::string& name, double value) {
+  if (!std::isfinite(value) || !(value >= 0.0)) throw ParameterError(name, value, ">= 0 (finite)");
+}
+
+void require_in_closed(const std::string& name, double value, double lo, double hi) {
+  if (!std::isfinite(value) || value < lo || value > hi)
+    throw ParameterError(name, value, "[" + number(lo) + ", " + number(hi) + "]");
+}
+
+void require_in_half_open(const std::string& name, double value, double lo, double hi) {
+  if (!std::isfinite(value) || value < lo || value >= hi)
+    throw ParameterError(name, value, "[" + number(lo) + ", " + number(hi) + ")");
+}
+
+void Drive::validate() const {
+  require_non_negative("drive.amplitude", amplitude);
+  require_positive("drive.frequency", frequency);
+  // A subnormal frequency has an infinite period: every time in periods would collapse to 0.
+  if (!std::isfinite(period()))
+    throw ParameterError("drive.frequency", frequency, "> 0 with a finite period 1/f");
+  // ω² Γ must stay finite too, or every kinematic quantity overflows.
+  if (!std::isfinite(peak_acceleration()))
+    throw ParameterError("drive.frequency", frequency, "small enough that amplitude*omega^2 is finite");
+}
+
+double BeadPlateParams::gravity_ratio() const noexcept {
+  const double a = drive.peak_acceleration();
+  if (a == 0.0) return gravity == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  return gravity / a;
+}
+
+void BeadPlateParams::validate() const {
+  drive.validate();
+  require_positive("gap.H", room);
+  require_non_negative("gravity", gravity);
+  require_in_closed("restitution", restitution, 0.0, 1.0);
+}
+
+std::size_t RestitutionTable::index_of(const std::string& name) const {
+  for (std::size_t i = 0; i < species.size(); ++i)
+    if (species[i] == name) return i;
+  std::string known;
+  for (const auto& s : species) known += (known.empty() ? "" : ", ") + s;
+  throw std::out_of_range("unknown species '" + name + "': known species are " + known);
+}
+
+void RestitutionTable::validate() const {
+  const std::size_t n = species.size();
+  if (n == 0) throw ParameterError("species.count", 0.0, ">= 1 species");
+  if (plate.size() != n) throw ParameterError("restitution.plate.count", double(plate.size()), "one per species (" + std::to_string(n) + ")");
+  if (pair.size() != n) throw ParameterError("restitution.pair.rows", double(pair.size()), "one per species (" + std::to_string(n) + ")");
+  // Every row's length first: the symmetry check below reads pair[j][i] for j > i.
+  for (std::size_t i = 0; i < n; ++i)
+    if (pair[i].size() != n)
+      throw ParameterError("restitution.pair." + species[i] + ".count", double(pair[i].size()),
+                           "one per species (" + std::to_string(n) + ")");
+  for (std::size_t i = 0; i < n; ++i) {
+    require_in_closed("species." + species[i] + ".restitution", plate[i], 0.0, 1.0);
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::string key = "restitution.pair." + species[i] + species[j];
+      require_in_closed(key, pair[i][j], 0.0, 1.0);
+      if (pair[i][j] != pair[j][i])
+        throw ParameterError(key, pair[i][j], "equal to restitution.pair." + species[j] + species[i] + " (symmetric)");
+    }
+  }
+}
+
+}  // namespace syncseg::core

@@ -1,0 +1,52 @@
+#pragma once
+// Parameters of a many-bead run: the bilayer between vibrated plates (the paper's
+// system) or plain hard spheres in a periodic cube (the reference benchmark state).
+// Units as in core: bead diameter 1, mass 1, g = 980 in the time unit.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "syncseg/core/params.hpp"
+
+namespace syncseg::edmd {
+
+enum class Geometry : std::uint8_t {
+  Bilayer,       ///< x, y periodic (L × L); plates at Γ sin ωt and h + Γ sin ωt; gravity along -z
+  PeriodicCube   ///< x, y, z periodic (L³); no plates; gravity must be 0
+};
+
+const char* to_string(Geometry g) noexcept;
+
+struct SystemParams {
+  Geometry geometry = Geometry::Bilayer;
+  core::Drive drive;                     ///< Γ = 0.1, f = 50 (bilayer only)
+  double room = 0.5;                     ///< H = h - 1 (bilayer only); > 0
+  double gravity = 980.0;                ///< g >= 0 (0 in the cube)
+  double box = 60.0;                     ///< L; >= 3 cells
+  core::RestitutionTable restitution;    ///< species names, plate ε per species, pair ε per pair
+  std::vector<std::int64_t> counts{1568, 1568};  ///< beads per species (paper: 3136, half A, half B)
+  /// TC model (Luding & McNamara 1998): a collision within tc of either bead's previous
+  /// collision is elastic (ε -> 1), which stops inelastic collapse. Applies to bead-bead
+  /// and bead-plate impacts alike. Default: 1e-5 time units = T/2000 at f = 50, far below
+  /// the flight time between plates (~T/2) and above the collapse time scale.
+  double tc = 1e-5;
+  /// Roughness: standard deviation of a Gaussian kick to the tangential relative velocity
+  /// at each bead-bead collision (0 = smooth beads, the default).
+  double roughness = 0.0;
+  std::uint64_t seed = 1;                ///< initial placement, velocities and kicks
+  double initial_speed = 30.0;           ///< initial velocity components uniform in ± this
+
+  std::int64_t total() const noexcept;
+  double period() const noexcept { return drive.period(); }
+  void validate() const;
+};
+
+/// The paper's bilayer: 3136 beads, half A (ε 0.5), half B (ε 0.8), L = 60, h = 1.5,
+/// Γ = 0.1, f = 50, ε_AA = 0.5, ε_BB = 0.8, ε_AB = 0.7.
+SystemParams paper_bilayer();
+
+/// Elastic hard spheres at packing fraction φ in a periodic cube of n beads.
+SystemParams elastic_cube(std::int64_t n, double packing_fraction, std::uint64_t seed = 1);
+
+}  // namespace syncseg::edmd

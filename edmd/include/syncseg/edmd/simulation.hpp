@@ -1,0 +1,242 @@
+#pragma once
+// The event-driven simulator: N hard spheres (diameter 1, mass 1) of several species,
+// between two vibrated plates (bilayer) or in a periodic cube, simulated event by event.
+//
+// Events: bead-bead collisions (relative motion is straight: a quadratic), bead-plate
+// impacts (core's first-contact solver, shared), cell crossings (a 2D x-y grid for the
+// bilayer, whose gap is thinner than two beads; 3D for the cube), lift-offs of beads
+// riding a plate, and rechecks that end a bounded prediction horizon. One pending event
+// per bead, predicted only for the beads an event touched; stale events are recognised
+// by collision counters (lazy invalidation).
+//
+// Time is kept as (whole rebase intervals, offset): the offset stays in [0, 2 intervals),
+// so sin ωt is always evaluated on a reduced argument. The bilayer rebases every period.
+//
+// Inelastic collapse is stopped with the TC model (SystemParams::tc). A plate impact
+// whose next flight would be shorter than tc while the plate presses the bead (so TC
+// would make the following micro-bounces elastic and endless) ends in riding, core's
+// state for a chattering sequence; the neglected bounce height is below |a| tc²/8.
+
+#include <cstdint>
+#include <iosfwd>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "syncseg/core/contact.hpp"
+#include "syncseg/core/plates.hpp"
+#include "syncseg/edmd/params.hpp"
+#include "syncseg/edmd/scheduler.hpp"
+
+namespace syncseg::edmd {
+
+/// A bead's state at its own time `t` (positions advance lazily). 64 bytes: the hot data
+/// of one bead in one cache line (an array of structs on purpose: every event reads all of
+/// it for two beads).
+struct alignas(64) Bead {
+  double x = 0, y = 0, z = 0;
+  double vx = 0, vy = 0, vz = 0;
+  double t = 0;      ///< time of this state (rebased clock)
+  double last = -std::numeric_limits<double>::infinity();  ///< previous collision (TC model)
+};
+
+enum class Motion : std::uint8_t { Flying, RidingBottom, RidingTop };
+
+enum class EventType : std::uint8_t {
+  None,     ///< nothing scheduled
+  Pair,     ///< collision with a partner (or a Recheck when it has none)
+  Bottom,   ///< impact on the bottom plate
+  Top,      ///< impact on the top plate
+  Cell,     ///< leaves its cell
+  LiftOff   ///< a riding bead is let go by its plate
+};
+
+struct PairCollision {
+  double time = 0.0;  ///< absolute
+  std::uint32_t i = 0, j = 0;
+  std::uint8_t species_i = 0, species_j = 0;
+  double normal[3] = {0, 0, 0};  ///< unit vector from i to j
+  double vi_before[3] = {0, 0, 0}, vj_before[3] = {0, 0, 0};
+  double vi_after[3] = {0, 0, 0}, vj_after[3] = {0, 0, 0};
+  double restitution = 0.0;      ///< ε used (1 when the TC model acted)
+  bool tc_acted = false;
+};
+
+struct PlateImpact {
+  double time = 0.0;  ///< absolute
+  double phase = 0.0; ///< plate phase ωt in [0, 2π)
+  std::uint32_t i = 0;
+  std::uint8_t species = 0;
+  core::Plate plate = core::Plate::Bottom;
+  double v_before = 0.0, v_after = 0.0, plate_velocity = 0.0;
+  bool tc_acted = false;
+  bool starts_riding = false;
+};
+
+class Simulation;
+
+/// Output plugins subscribe to the event loop; each is called only for what it asks.
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  virtual bool wants_pairs() const { return false; }
+  virtual bool wants_plates() const { return false; }
+  virtual void on_pair(const PairCollision&) {}
+  virtual void on_plate(const PlateImpact&) {}
+  /// Absolute time of the next sample this observer wants (infinity: none).
+  virtual double next_sample() const { return std::numeric_limits<double>::infinity(); }
+  /// Called at next_sample() with the simulation synchronised (bead states at now).
+  virtual void on_sample(const Simulation&) {}
+  /// Checkpointing of the observer's accumulated data.
+  virtual void save(std::ostream&) const {}
+  virtual void load(std::istream&) {}
+};
+
+struct Counters {
+  std::int64_t pair = 0, bottom = 0, top = 0, cell = 0, liftoff = 0, recheck = 0;
+  std::int64_t stale = 0;     ///< popped events invalidated by a partner's collision
+  std::int64_t tc_pair = 0, tc_plate = 0;  ///< TC model interventions
+  std::int64_t ride_starts = 0;
+  std::int64_t contact_failures = 0;  ///< core solver gave up (should stay 0)
+  std::int64_t events() const noexcept { return pair + bottom + top + cell + liftoff + recheck + stale; }
+  /// Collisions and impacts (what changes a velocity), the rate quoted in benchmarks.
+  std::int64_t collisions() const noexcept { return pair + bottom + top; }
+};
+
+struct InvariantReport {
+  double max_overlap = 0.0;          ///< deepest bead-bead overlap (diameters)
+  double max_plate_penetration = 0.0;
+  std::int64_t overlaps = 0;         ///< pairs overlapping beyond the tolerance
+  std::int64_t outside = 0;          ///< beads beyond a plate beyond the tolerance
+  std::int64_t missed = 0;           ///< beads whose fresh prediction is earlier than the queue's next event
+  bool ok() const noexcept { return overlaps == 0 && outside == 0 && missed == 0; }
+  std::string report() const;
+};
+
+enum class RunStatus : std::uint8_t { Completed, Failed };
+
+class Simulation {
+ public:
+  /// Validates the parameters, places the beads (seeded, well mixed, no overlaps) and
+  /// predicts every event.
+  explicit Simulation(const SystemParams& params);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Subscribe an observer (not owned; must outlive the run).
+  void add_observer(Observer* observer);
+
+  /// Process events until the absolute time `until`; then all beads are synchronised there.
+  RunStatus run_until(double until);
+
+  /// Absolute simulation time.
+  double time() const noexcept { return double(epoch_) * rebase_interval_ + now_; }
+  std::size_t size() const noexcept { return beads_.size(); }
+  const SystemParams& params() const noexcept { return params_; }
+  const Counters& counters() const noexcept { return counters_; }
+
+  /// Bead state synchronised to now (position, velocity), id and species.
+  struct BeadView {
+    double x, y, z, vx, vy, vz;
+    std::uint32_t id;
+    std::uint8_t species;
+    Motion motion;
+  };
+  BeadView bead(std::uint32_t i) const;
+
+  /// Bring every bead's state to now and predict every event afresh. The run does this
+  /// at each checkpoint time whether or not it writes, so that a resumed run repeats the
+  /// uninterrupted one bit for bit.
+  void synchronise();
+
+  /// Overlaps, plate penetrations, and a full re-prediction compared with the queue.
+  InvariantReport check_invariants(double tolerance = 1e-9) const;
+
+  /// Binary checkpoint of the whole state (call after synchronise()).
+  void save(std::ostream& out) const;
+  /// Restore a checkpoint written by save() with the same parameters.
+  void load(std::istream& in);
+
+  /// Memory in use for beads, cells and the queue.
+  std::size_t bytes() const noexcept;
+
+  std::string report() const;
+
+ private:
+  struct Grid;
+  /// A bead's pending events by kind; its queue key is the earliest of the three. Kept
+  /// apart so that an event re-predicts only what it changed: a cell crossing keeps the
+  /// plate prediction (the trajectory is the same) and scans only the newly adjacent cells.
+  struct Pending {
+    double pair;                  ///< bead-bead collision, or the Recheck of a riding horizon
+    double cell;                  ///< cell crossing
+    double wall;                  ///< plate impact or lift-off
+    std::uint32_t partner;        ///< kNoPartner for a Recheck
+    std::uint32_t partner_counter;
+    std::uint8_t axis;
+    std::int8_t direction;
+    EventType wall_type;
+    std::uint8_t unused;
+  };
+  static constexpr std::uint32_t kNoPartner = 0xffffffffu;
+
+  void place_beads();
+  void build_cells();
+  void reorder();
+  void advance(std::uint32_t i, double t) noexcept;  // free flight (or ride) of bead i to t
+  void advance_copy(std::uint32_t i, Bead& b, double t) const noexcept;  // the same, on a copy
+  Bead at_now(std::uint32_t i) const noexcept;
+  double phase_at(double t) const noexcept { return omega_ * t; }
+
+  // Predictions, from bead i's state `self` at now; they write into `p` only.
+  void predict_pairs(std::uint32_t i, const Bead& self, Pending& p) const;
+  void scan_cell(std::uint32_t i, const Bead& self, int cell, Pending& p) const;
+  void predict_cell(std::uint32_t i, const Bead& self, Pending& p) const;
+  void predict_wall(std::uint32_t i, const Bead& self, Pending& p) const;
+  double riding_pair_time(const Bead& self, std::uint32_t i, std::uint32_t j) const;
+  void predict_all_of(std::uint32_t i);  // all three kinds, then schedule
+  void schedule(std::uint32_t i) noexcept;
+  void predict_everything();
+
+  void process(std::uint32_t i);
+  void collide_pair(std::uint32_t i, std::uint32_t j);
+  void impact_plate(std::uint32_t i, core::Plate plate);
+  void cross_cell(std::uint32_t i);
+  void lift_off(std::uint32_t i);
+  void rebase();
+  double next_sample_time() const;
+
+  SystemParams params_;
+  Geometry geometry_;
+  double box_;
+  double omega_ = 0.0;
+  double gravity_ = 0.0;
+  double rebase_interval_ = 1.0;
+  std::int64_t epoch_ = 0;
+  double now_ = 0.0;
+
+  std::vector<Bead> beads_;
+  std::vector<Pending> pending_;
+  std::vector<std::uint32_t> counter_;
+  std::vector<std::uint32_t> id_;
+  std::vector<std::uint8_t> species_;
+  std::vector<Motion> motion_;
+  std::int64_t riding_ = 0;        // beads riding a plate now
+  std::vector<double> plate_eps_;  // per species
+  std::vector<double> pair_eps_;   // species × species
+  std::size_t n_species_ = 0;
+
+  std::unique_ptr<Grid> grid_;
+  Scheduler queue_;
+  std::unique_ptr<core::ContactSolver> contact_;
+  core::PlateMotion plates_;
+  std::mt19937_64 rng_;
+  mutable Counters counters_;
+
+  std::vector<Observer*> observers_, pair_observers_, plate_observers_;
+};
+
+}  // namespace syncseg::edmd

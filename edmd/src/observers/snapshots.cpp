@@ -1,0 +1,52 @@
+#include "syncseg/edmd/observers/snapshots.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "serialize.hpp"
+
+namespace syncseg::edmd {
+
+SnapshotObserver::SnapshotObserver(std::vector<double> times) : times_(std::move(times)) {
+  for (double t : times_) core::require_non_negative("observe.snapshots.times", t);
+  if (!std::is_sorted(times_.begin(), times_.end()))
+    throw core::ParameterError("observe.snapshots.times", times_.empty() ? 0.0 : times_.front(), "ascending times");
+}
+
+double SnapshotObserver::next_sample() const {
+  return next_ < times_.size() ? times_[next_] : std::numeric_limits<double>::infinity();
+}
+
+void SnapshotObserver::on_sample(const Simulation& sim) {
+  Frame f;
+  f.time = sim.time();
+  f.beads.reserve(sim.size());
+  for (std::uint32_t i = 0; i < sim.size(); ++i) f.beads.push_back(sim.bead(i));
+  std::sort(f.beads.begin(), f.beads.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  frames_.push_back(std::move(f));
+  ++next_;
+}
+
+void SnapshotObserver::save(std::ostream& out) const {
+  put(out, std::uint64_t(next_));
+  put(out, std::uint64_t(frames_.size()));
+  for (const auto& f : frames_) {
+    put(out, f.time);
+    put_vec(out, f.beads);
+  }
+}
+
+void SnapshotObserver::load(std::istream& in) {
+  std::uint64_t next = 0, n = 0;
+  get(in, next);
+  get(in, n);
+  if (n > times_.size() || next > times_.size()) throw std::runtime_error("checkpoint: snapshot frames do not match the scene");
+  next_ = std::size_t(next);
+  frames_.resize(std::size_t(n));
+  for (auto& f : frames_) {
+    get(in, f.time);
+    get_vec(in, f.beads);
+  }
+}
+
+}  // namespace syncseg::edmd

@@ -1,0 +1,72 @@
+#include "syncseg/edmd/params.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <string>
+
+namespace syncseg::edmd {
+
+const char* to_string(Geometry g) noexcept {
+  return g == Geometry::Bilayer ? "bilayer" : "periodic cube";
+}
+
+std::int64_t SystemParams::total() const noexcept {
+  return std::accumulate(counts.begin(), counts.end(), std::int64_t{0});
+}
+
+void SystemParams::validate() const {
+  restitution.validate();
+  if (counts.size() != restitution.size())
+    throw core::ParameterError("counts.size", double(counts.size()),
+                               "one count per species (" + std::to_string(restitution.size()) + ")");
+  for (std::size_t s = 0; s < counts.size(); ++s)
+    if (counts[s] < 0) throw core::ParameterError("species." + restitution.species[s] + ".count", double(counts[s]), ">= 0");
+  const std::int64_t n = total();
+  if (n < 1 || n > (std::int64_t{1} << 31))
+    throw core::ParameterError("beads", double(n), "[1, 2^31]");
+  core::require_positive("box", box);
+  core::require_non_negative("gravity", gravity);
+  core::require_non_negative("tc", tc);
+  core::require_non_negative("roughness", roughness);
+  core::require_non_negative("initial_speed", initial_speed);
+  if (geometry == Geometry::Bilayer) {
+    drive.validate();
+    core::require_positive("gap.H", room);
+    // Two beads between the plates can be at most H apart vertically; H < 1 keeps the
+    // layer single (no bead passes over another), which the 2D cell grid relies on.
+    if (!(room < 1.0)) throw core::ParameterError("gap.H", room, "(0, 1): a single layer (h < 2 diameters)");
+    if (box < 3.0) throw core::ParameterError("box", box, ">= 3 (three cells across)");
+    const double capacity = std::floor(box) * std::floor(box);
+    if (double(n) > capacity)
+      throw core::ParameterError("beads", double(n), "<= " + std::to_string(std::int64_t(capacity)) +
+                                 " (floor(L)^2 for a box of " + std::to_string(box) + ")");
+  } else {
+    if (gravity != 0.0) throw core::ParameterError("gravity", gravity, "0 in the periodic cube");
+    if (box < 3.0) throw core::ParameterError("box", box, ">= 3 (three cells across)");
+    const double capacity = std::pow(std::floor(box), 3);
+    if (double(n) > capacity)
+      throw core::ParameterError("beads", double(n), "<= floor(L)^3 = " + std::to_string(std::int64_t(capacity)));
+  }
+}
+
+SystemParams paper_bilayer() { return SystemParams{}; }
+
+SystemParams elastic_cube(std::int64_t n, double packing_fraction, std::uint64_t seed) {
+  core::require_in_closed("packing_fraction", packing_fraction, 1e-6, 0.45);
+  SystemParams p;
+  p.geometry = Geometry::PeriodicCube;
+  p.gravity = 0.0;
+  p.restitution.species = {"A"};
+  p.restitution.plate = {1.0};
+  p.restitution.pair = {{1.0}};
+  p.counts = {n};
+  p.tc = 0.0;
+  p.seed = seed;
+  p.initial_speed = 1.0;
+  // n π/6 = φ L³
+  p.box = std::cbrt(double(n) * std::numbers::pi / (6.0 * packing_fraction));
+  return p;
+}
+
+}  // namespace syncseg::edmd

@@ -1,0 +1,813 @@
+#include "syncseg/edmd/simulation.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <boost/math/policies/policy.hpp>
+#include <boost/math/tools/toms748_solve.hpp>
+#include <cmath>
+#include <istream>
+#include <numbers>
+#include <numeric>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "syncseg/core/impact.hpp"
+#include "syncseg/core/riding.hpp"
+#include "syncseg/edmd/kernels.hpp"
+#include "observers/serialize.hpp"
+
+namespace syncseg::edmd {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// A riding bead's pair predictions look at most this far ahead (in periods) before a
+// Recheck: the conservative stepping below is bounded per prediction.
+constexpr double kRidingHorizonPeriods = 0.125;
+// Conservative steps per riding-pair prediction before a Recheck takes over.
+constexpr int kRidingMaxSteps = 64;
+// A plate impact sequence whose remaining duration is below this many periods is summed
+// into riding (core's chattering criterion).
+constexpr double kAccumulationWindow = 1e-7;
+
+// Beads are re-sorted into cell order every this many rebases (periods of the bilayer,
+// time units of the cube): they move a few cells in that time.
+constexpr std::int64_t kReorderRebases = 32;
+
+constexpr std::uint32_t kCheckpointMagic = 0x53594e43;  // "SYNC"
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+using QuietPolicy = boost::math::policies::policy<
+    boost::math::policies::evaluation_error<boost::math::policies::ignore_error>,
+    boost::math::policies::domain_error<boost::math::policies::ignore_error>>;
+
+}  // namespace
+
+// The x-y (bilayer) or x-y-z (cube) cell grid, with intrusive doubly linked lists.
+struct Simulation::Grid {
+  int dims = 2;
+  int n = 3;           // cells per axis
+  double size = 1.0;   // cell side
+  std::vector<std::int32_t> head;  // first bead of each cell, -1 if empty
+  std::vector<std::int32_t> next, prev;
+  std::vector<std::int32_t> coord;  // 3 per bead
+
+  int index(int cx, int cy, int cz) const noexcept { return (cz * n + cy) * n + cx; }
+  int cell_of(std::uint32_t i) const noexcept {
+    return index(coord[3 * i], coord[3 * i + 1], dims == 3 ? coord[3 * i + 2] : 0);
+  }
+  void insert(std::uint32_t i) {
+    const int c = cell_of(i);
+    prev[i] = -1;
+    next[i] = head[c];
+    if (head[c] >= 0) prev[head[c]] = std::int32_t(i);
+    head[c] = std::int32_t(i);
+  }
+  void remove(std::uint32_t i) {
+    const int c = cell_of(i);
+    if (prev[i] >= 0) next[prev[i]] = next[i];
+    else head[c] = next[i];
+    if (next[i] >= 0) prev[next[i]] = prev[i];
+  }
+  int wrap(int c) const noexcept { return c < 0 ? c + n : (c >= n ? c - n : c); }
+};
+
+std::string InvariantReport::report() const {
+  std::ostringstream out;
+  out << (ok() ? "invariants hold" : "INVARIANTS VIOLATED") << ": " << overlaps << " overlaps (deepest "
+      << max_overlap << "), " << outside << " beads beyond a plate (deepest " << max_plate_penetration << "), "
+      << missed << " missed events";
+  return out.str();
+}
+
+Simulation::Simulation(const SystemParams& params) : params_(params), geometry_(params.geometry), box_(params.box) {
+  params_.validate();
+  gravity_ = geometry_ == Geometry::Bilayer ? params_.gravity : 0.0;
+  if (geometry_ == Geometry::Bilayer) {
+    core::BeadPlateParams bp;
+    bp.drive = params_.drive;
+    bp.room = params_.room;
+    bp.gravity = params_.gravity;
+    bp.restitution = 0.5;  // unused by the contact solver
+    contact_ = std::make_unique<core::ContactSolver>(bp);
+    plates_ = core::PlateMotion::of(bp);
+    omega_ = params_.drive.omega();
+    rebase_interval_ = params_.drive.period();
+  } else {
+    rebase_interval_ = 1.0;
+  }
+  n_species_ = params_.restitution.size();
+  plate_eps_ = params_.restitution.plate;
+  pair_eps_.resize(n_species_ * n_species_);
+  for (std::size_t a = 0; a < n_species_; ++a)
+    for (std::size_t b = 0; b < n_species_; ++b) pair_eps_[a * n_species_ + b] = params_.restitution.pair[a][b];
+  rng_.seed(params_.seed);
+  place_beads();
+  build_cells();
+  queue_.reset(beads_.size());
+  pending_.resize(beads_.size());
+  reorder();
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::add_observer(Observer* observer) {
+  observers_.push_back(observer);
+  if (observer->wants_pairs()) pair_observers_.push_back(observer);
+  if (observer->wants_plates()) plate_observers_.push_back(observer);
+}
+
+void Simulation::place_beads() {
+  const std::int64_t n = params_.total();
+  beads_.assign(std::size_t(n), Bead{});
+  counter_.assign(std::size_t(n), 0);
+  motion_.assign(std::size_t(n), Motion::Flying);
+  id_.resize(std::size_t(n));
+  std::iota(id_.begin(), id_.end(), 0u);
+  // Species labels in random order: a well-mixed start.
+  species_.clear();
+  for (std::size_t s = 0; s < params_.counts.size(); ++s)
+    species_.insert(species_.end(), std::size_t(params_.counts[s]), std::uint8_t(s));
+  std::shuffle(species_.begin(), species_.end(), rng_);
+
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int dims = geometry_ == Geometry::Bilayer ? 2 : 3;
+  // A simple lattice with spacing a >= 1 and each bead jittered within (a - 1)/2: no
+  // overlaps whatever the jitter. (Random sequential addition jams near area fraction
+  // 0.55, below the paper's 0.68.)
+  const int per_axis = int(std::ceil(std::pow(double(n), 1.0 / dims) - 1e-9));
+  const double spacing = box_ / per_axis;
+  if (spacing < 1.0)
+    throw core::ParameterError("beads", double(n), "few enough for a lattice of spacing >= 1 in the box");
+  std::vector<std::int64_t> sites(std::size_t(std::pow(per_axis, dims)));
+  std::iota(sites.begin(), sites.end(), 0);
+  std::shuffle(sites.begin(), sites.end(), rng_);
+  const double slack = 0.5 * (spacing - 1.0);
+  for (std::size_t i = 0; i < beads_.size(); ++i) {
+    const std::int64_t s = sites[i];
+    const int ix = int(s % per_axis), iy = int((s / per_axis) % per_axis), iz = int(s / per_axis / per_axis);
+    Bead& b = beads_[i];
+    b.x = (ix + 0.5) * spacing + slack * (2.0 * unit(rng_) - 1.0);
+    b.y = (iy + 0.5) * spacing + slack * (2.0 * unit(rng_) - 1.0);
+    if (dims == 3) {
+      b.z = (iz + 0.5) * spacing + slack * (2.0 * unit(rng_) - 1.0);
+    } else {
+      // Anywhere between the plates (at t = 0 they are at their mid stroke), off the plates.
+      const double margin = 1e-6 * params_.room;
+      b.z = margin + (params_.room - 2.0 * margin) * unit(rng_);
+    }
+    const double v = params_.initial_speed;
+    b.vx = v * (2.0 * unit(rng_) - 1.0);
+    b.vy = v * (2.0 * unit(rng_) - 1.0);
+    b.vz = v * (2.0 * unit(rng_) - 1.0);
+    b.t = 0.0;
+  }
+  if (dims == 3) {  // zero total momentum in the cube
+    double mx = 0, my = 0, mz = 0;
+    for (const auto& b : beads_) mx += b.vx, my += b.vy, mz += b.vz;
+    mx /= double(n), my /= double(n), mz /= double(n);
+    for (auto& b : beads_) b.vx -= mx, b.vy -= my, b.vz -= mz;
+  }
+}
+
+void Simulation::build_cells() {
+  grid_ = std::make_unique<Grid>();
+  Grid& g = *grid_;
+  g.dims = geometry_ == Geometry::Bilayer ? 2 : 3;
+  g.n = int(std::floor(box_));  // side >= 1 diameter: contacts only between neighbouring cells
+  g.size = box_ / g.n;
+  const std::size_t cells = std::size_t(g.n) * g.n * (g.dims == 3 ? g.n : 1);
+  g.head.assign(cells, -1);
+  g.next.assign(beads_.size(), -1);
+  g.prev.assign(beads_.size(), -1);
+  g.coord.assign(3 * beads_.size(), 0);
+  for (std::uint32_t i = 0; i < beads_.size(); ++i) {
+    Bead& b = beads_[i];
+    const double pos[3] = {b.x, b.y, b.z};
+    for (int a = 0; a < g.dims; ++a) g.coord[3 * i + a] = std::clamp(int(std::floor(pos[a] / g.size)), 0, g.n - 1);
+    g.insert(i);
+  }
+}
+
+void Simulation::reorder() {
+  // Beads stored in cell order: a cell scan then reads neighbouring memory. Done at fixed
+  // points of the run (construction and every kReorderRebases rebases), so that runs stay
+  // deterministic and resumable.
+  for (std::uint32_t i = 0; i < beads_.size(); ++i) advance(i, now_);
+  Grid& g = *grid_;
+  const std::size_t n = beads_.size();
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::vector<int> cell(n);
+  for (std::uint32_t i = 0; i < n; ++i) cell[i] = g.cell_of(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return cell[a] < cell[b]; });
+  auto permute = [&](auto& v, std::size_t stride) {
+    auto copy = v;
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t s = 0; s < stride; ++s) v[k * stride + s] = copy[order[k] * stride + s];
+  };
+  permute(beads_, 1);
+  permute(counter_, 1);
+  permute(id_, 1);
+  permute(species_, 1);
+  permute(motion_, 1);
+  permute(g.coord, 3);
+  std::fill(g.head.begin(), g.head.end(), -1);
+  for (std::size_t k = n; k-- > 0;) g.insert(std::uint32_t(k));
+  predict_everything();
+}
+
+void Simulation::advance(std::uint32_t i, double t) noexcept { advance_copy(i, beads_[i], t); }
+
+void Simulation::advance_copy(std::uint32_t i, Bead& b, double t) const noexcept {
+  const double dt = t - b.t;
+  b.x += b.vx * dt;
+  b.y += b.vy * dt;
+  if (motion_[i] == Motion::Flying) {
+    b.z += (b.vz - 0.5 * gravity_ * dt) * dt;
+    b.vz -= gravity_ * dt;
+  } else {
+    const core::Plate p = motion_[i] == Motion::RidingBottom ? core::Plate::Bottom : core::Plate::Top;
+    b.z = plates_.contact_height(p, phase_at(t));
+    b.vz = plates_.velocity(phase_at(t));
+  }
+  b.t = t;
+}
+
+Bead Simulation::at_now(std::uint32_t i) const noexcept {
+  Bead b = beads_[i];
+  advance_copy(i, b, now_);
+  return b;
+}
+
+Simulation::BeadView Simulation::bead(std::uint32_t i) const {
+  const Bead b = at_now(i);
+  BeadView v{};
+  v.x = b.x - box_ * std::floor(b.x / box_);
+  v.y = b.y - box_ * std::floor(b.y / box_);
+  v.z = geometry_ == Geometry::PeriodicCube ? b.z - box_ * std::floor(b.z / box_) : b.z;
+  v.vx = b.vx;
+  v.vy = b.vy;
+  v.vz = b.vz;
+  v.id = id_[i];
+  v.species = species_[i];
+  v.motion = motion_[i];
+  return v;
+}
+
+double Simulation::riding_pair_time(const Bead& a, std::uint32_t i, std::uint32_t j) const {
+  // A riding bead moves with its plate: the separation is not straight. Step with the
+  // guaranteed lower bound f(s+δ) >= f + f'δ - Mδ²/2 of f = |Δr|² - 1, M bounding |f''|
+  // over the horizon, so no contact is stepped over; refine a sign change with TOMS748.
+  // Past the horizon (or the step budget) the caller's Recheck predicts again.
+  const double t0 = a.t;
+  const double horizon = kRidingHorizonPeriods * params_.period();
+  auto state = [&](std::uint32_t k, double t, double* r, double* v) {
+    Bead q = k == i ? a : beads_[k];
+    advance_copy(k, q, t);
+    r[0] = q.x, r[1] = q.y, r[2] = q.z;
+    v[0] = q.vx, v[1] = q.vy, v[2] = q.vz;
+  };
+  auto eval = [&](double s, double& f, double& rate, double& dist, double& speed) {
+    double ri[3], vi[3], rj[3], vj[3];
+    state(i, t0 + s, ri, vi);
+    state(j, t0 + s, rj, vj);
+    const double d[3] = {minimum_image(rj[0] - ri[0], box_), minimum_image(rj[1] - ri[1], box_), rj[2] - ri[2]};
+    const double w[3] = {vj[0] - vi[0], vj[1] - vi[1], vj[2] - vi[2]};
+    const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    f = d2 - 1.0;
+    rate = 2.0 * (d[0] * w[0] + d[1] * w[1] + d[2] * w[2]);
+    dist = std::sqrt(d2);
+    speed = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  };
+  const double accel = gravity_ + plates_.amplitude * omega_ * omega_;  // bound on |a| of each bead
+  double f, rate, dist, speed;
+  eval(0.0, f, rate, dist, speed);
+  if (f <= 0.0) return rate < 0.0 ? t0 : kNever;
+  const double da = 2.0 * accel;
+  const double v_max = speed + da * horizon;
+  const double r_max = dist + v_max * horizon;
+  const double M = 2.0 * (v_max * v_max + r_max * da);
+  double s = 0.0;
+  for (int step = 0; step < kRidingMaxSteps; ++step) {
+    const double delta = (rate + std::sqrt(std::max(0.0, rate * rate + 2.0 * M * f))) / M;
+    const double s_next = s + std::max(delta, 1e-15 * params_.period());
+    if (s_next >= horizon) return kNever;
+    double fn, rn, dn, sn;
+    eval(s_next, fn, rn, dn, sn);
+    if (fn <= 0.0) {
+      auto fs = [&](double x) {
+        double a1, a2, a3, a4;
+        eval(x, a1, a2, a3, a4);
+        return a1;
+      };
+      boost::uintmax_t iters = 100;
+      const double tol = 1e-15 * params_.period();
+      auto close = [tol](double x, double y) { return std::abs(y - x) <= tol; };
+      const auto r = boost::math::tools::toms748_solve(fs, s, s_next, f, fn, close, iters, QuietPolicy());
+      return t0 + r.second;
+    }
+    s = s_next;
+    f = fn;
+    rate = rn;
+  }
+  return t0 + s;  // nothing before s: predict again there (the Recheck)
+}
+
+void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) const {
+  const Grid& g = *grid_;
+  const bool straight = riding_ == 0;  // no bead rides a plate: every pair moves straight
+  const bool cube = geometry_ == Geometry::PeriodicCube;
+  const double L = box_, gravity = gravity_, t0 = a.t;
+  double best = p.pair;
+  std::uint32_t partner = p.partner;
+  for (std::int32_t jj = g.head[c]; jj >= 0; jj = g.next[jj]) {
+    const std::uint32_t j = std::uint32_t(jj);
+    if (j == i) continue;
+    double t;
+    if (straight || (motion_[i] == Motion::Flying && motion_[j] == Motion::Flying)) {
+      // Straight relative motion: bring j to i's time (now) and solve the quadratic.
+      const Bead& b = beads_[j];
+      const double dt = t0 - b.t;
+      const double dx = minimum_image(b.x + b.vx * dt - a.x, L);
+      const double dy = minimum_image(b.y + b.vy * dt - a.y, L);
+      const double bz = b.z + (b.vz - 0.5 * gravity * dt) * dt;
+      const double dz = cube ? minimum_image(bz - a.z, L) : bz - a.z;
+      t = t0 + pair_collision_time(dx, dy, dz, b.vx - a.vx, b.vy - a.vy, b.vz - gravity * dt - a.vz);
+    } else {
+      t = riding_pair_time(a, i, j);
+      const double recheck = t0 + kRidingHorizonPeriods * params_.period();
+      if (t == kNever || t >= recheck) {  // nothing within the horizon: look again at its end
+        if (recheck < best) {
+          best = recheck;
+          partner = kNoPartner;
+        }
+        continue;
+      }
+    }
+    if (t < best) {
+      best = t;
+      partner = j;
+    }
+  }
+  p.pair = best;
+  p.partner = partner;
+  if (partner != kNoPartner) p.partner_counter = counter_[partner];
+}
+
+void Simulation::predict_pairs(std::uint32_t i, const Bead& a, Pending& p) const {
+  const Grid& g = *grid_;
+  p.pair = kNever;
+  p.partner = kNoPartner;
+  const int cx = g.coord[3 * i], cy = g.coord[3 * i + 1], cz = g.coord[3 * i + 2];
+  const int xs[3] = {g.wrap(cx - 1), cx, g.wrap(cx + 1)};
+  const int ys[3] = {g.wrap(cy - 1), cy, g.wrap(cy + 1)};
+  if (g.dims == 2) {
+    for (const int y : ys)
+      for (const int x : xs) scan_cell(i, a, y * g.n + x, p);
+    return;
+  }
+  const int zs[3] = {g.wrap(cz - 1), cz, g.wrap(cz + 1)};
+  for (const int z : zs)
+    for (const int y : ys)
+      for (const int x : xs) scan_cell(i, a, (z * g.n + y) * g.n + x, p);
+}
+
+void Simulation::predict_cell(std::uint32_t i, const Bead& b, Pending& p) const {
+  const Grid& g = *grid_;
+  const double pos[3] = {b.x, b.y, b.z};
+  const double vel[3] = {b.vx, b.vy, b.vz};
+  p.cell = kNever;
+  for (int a = 0; a < g.dims; ++a) {
+    const int c = g.coord[3 * i + a];
+    const double t = b.t + cell_exit_time(pos[a], vel[a], c * g.size, (c + 1) * g.size);
+    if (t < p.cell) {
+      p.cell = t;
+      p.axis = std::uint8_t(a);
+      p.direction = std::int8_t(vel[a] > 0.0 ? 1 : -1);
+    }
+  }
+}
+
+void Simulation::predict_wall(std::uint32_t i, const Bead& b, Pending& p) const {
+  p.wall = kNever;
+  p.wall_type = EventType::None;
+  if (geometry_ != Geometry::Bilayer) return;
+  if (motion_[i] == Motion::Flying) {
+    const core::Contact c = contact_->first_contact({b.z, b.vz, phase_at(b.t)});
+    if (c.status == core::ContactStatus::Exhausted) ++counters_.contact_failures;
+    if (c.found()) {
+      p.wall = b.t + c.time;
+      p.wall_type = c.plate == core::Plate::Bottom ? EventType::Bottom : EventType::Top;
+    }
+    return;
+  }
+  const core::Plate plate = motion_[i] == Motion::RidingBottom ? core::Plate::Bottom : core::Plate::Top;
+  double ahead = 0.0;
+  if (!core::liftoff_advance(plates_, gravity_, plate, phase_at(b.t), ahead)) return;  // rides for ever
+  const double period = params_.period();
+  p.wall = core::nudge_to_release(
+      plates_, gravity_, plate, b.t + ahead / omega_, [this](double t) { return phase_at(t); },
+      [period](double t, double periods) { return t + periods * period; });
+  p.wall_type = EventType::LiftOff;
+}
+
+void Simulation::schedule(std::uint32_t i) noexcept {
+  const Pending& p = pending_[i];
+  queue_.set(i, std::min({p.pair, p.cell, p.wall}));
+}
+
+void Simulation::predict_all_of(std::uint32_t i) {
+  const Bead& b = beads_[i];  // at now: every caller advanced it
+  Pending& p = pending_[i];
+  predict_pairs(i, b, p);
+  predict_cell(i, b, p);
+  predict_wall(i, b, p);
+  schedule(i);
+}
+
+void Simulation::predict_everything() {
+  pending_.assign(beads_.size(), Pending{kNever, kNever, kNever, kNoPartner, 0, 0, 0, EventType::None, 0});
+  for (std::uint32_t i = 0; i < beads_.size(); ++i) advance(i, now_);
+  for (std::uint32_t i = 0; i < beads_.size(); ++i) predict_all_of(i);
+}
+
+void Simulation::synchronise() { predict_everything(); }
+
+void Simulation::collide_pair(std::uint32_t i, std::uint32_t j) {
+  advance(i, now_);
+  advance(j, now_);
+  Bead& a = beads_[i];
+  Bead& b = beads_[j];
+  double d[3] = {minimum_image(b.x - a.x, box_), minimum_image(b.y - a.y, box_), b.z - a.z};
+  if (geometry_ == Geometry::PeriodicCube) d[2] = minimum_image(d[2], box_);
+  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  const core::Vec3 normal(d[0] / len, d[1] / len, d[2] / len);
+  const std::uint8_t si = species_[i], sj = species_[j];
+  double eps = pair_eps_[si * n_species_ + sj];
+  const bool tc = params_.tc > 0.0 && eps < 1.0 && (now_ - a.last < params_.tc || now_ - b.last < params_.tc);
+  if (tc) {
+    eps = 1.0;
+    ++counters_.tc_pair;
+  }
+  const core::Vec3 vi(a.vx, a.vy, a.vz), vj(b.vx, b.vy, b.vz);
+  const core::Vec3 kick =
+      params_.roughness > 0.0 ? core::draw_tangential_kick(normal, params_.roughness, rng_) : core::Vec3::Zero();
+  const core::PairVelocities out = core::pair_impact(vi, vj, normal, eps, kick);
+  a.vx = out.first.x(), a.vy = out.first.y(), a.vz = out.first.z();
+  b.vx = out.second.x(), b.vy = out.second.y(), b.vz = out.second.z();
+  a.last = b.last = now_;
+  ++counter_[i];
+  ++counter_[j];
+  // A riding bead pushed by a collision flies (into the plate, if so: an immediate impact).
+  if (motion_[i] != Motion::Flying) --riding_;
+  if (motion_[j] != Motion::Flying) --riding_;
+  motion_[i] = motion_[j] = Motion::Flying;
+  ++counters_.pair;
+  if (!pair_observers_.empty()) {
+    PairCollision pc;
+    pc.time = time();
+    pc.i = id_[i];
+    pc.j = id_[j];
+    pc.species_i = si;
+    pc.species_j = sj;
+    for (int k = 0; k < 3; ++k) {
+      pc.normal[k] = normal(k);
+      pc.vi_before[k] = vi(k);
+      pc.vj_before[k] = vj(k);
+      pc.vi_after[k] = out.first(k);
+      pc.vj_after[k] = out.second(k);
+    }
+    pc.restitution = eps;
+    pc.tc_acted = tc;
+    for (Observer* o : pair_observers_) o->on_pair(pc);
+  }
+  predict_all_of(i);
+  predict_all_of(j);
+}
+
+void Simulation::impact_plate(std::uint32_t i, core::Plate plate) {
+  advance(i, now_);
+  Bead& b = beads_[i];
+  const double phase = phase_at(now_);
+  const double u = plates_.velocity(phase);
+  b.z = plates_.contact_height(plate, phase);
+  const double v_before = b.vz;
+  const double eps_species = plate_eps_[species_[i]];
+  double eps = eps_species;
+  const bool tc = params_.tc > 0.0 && eps < 1.0 && now_ - b.last < params_.tc;
+  if (tc) {
+    eps = 1.0;
+    ++counters_.tc_plate;
+  }
+  const core::PlateRebound rebound = core::plate_rebound(plate, v_before, u, eps);
+  const double approach = rebound.approach;
+  b.vz = rebound.v_after;
+  // Riding: an accumulating sequence (core's criterion), or one whose next flight would be
+  // shorter than tc, where TC would keep the micro-bounces elastic and endless.
+  bool ride = false;
+  const double a = core::separating_acceleration(plates_, gravity_, plate, phase);
+  if (a < 0.0) {
+    const double next_flight = 2.0 * eps_species * approach / -a;
+    const double remaining = core::accumulation_time(eps_species * approach, a, eps_species);
+    ride = next_flight <= params_.tc || remaining <= kAccumulationWindow * params_.period();
+  }
+  if (ride) {
+    motion_[i] = plate == core::Plate::Bottom ? Motion::RidingBottom : Motion::RidingTop;
+    ++riding_;
+    b.vz = u;
+    ++counters_.ride_starts;
+  }
+  b.last = now_;
+  ++counter_[i];
+  if (plate == core::Plate::Bottom) ++counters_.bottom;
+  else ++counters_.top;
+  if (!plate_observers_.empty()) {
+    PlateImpact pi;
+    pi.time = time();
+    pi.phase = std::fmod(phase, kTwoPi);
+    pi.i = id_[i];
+    pi.species = species_[i];
+    pi.plate = plate;
+    pi.v_before = v_before;
+    pi.v_after = b.vz;
+    pi.plate_velocity = u;
+    pi.tc_acted = tc;
+    pi.starts_riding = ride;
+    for (Observer* o : plate_observers_) o->on_plate(pi);
+  }
+  predict_all_of(i);
+}
+
+void Simulation::cross_cell(std::uint32_t i) {
+  advance(i, now_);
+  Grid& g = *grid_;
+  Pending& p = pending_[i];
+  const int axis = p.axis, dir = p.direction;
+  g.remove(i);
+  int& c = g.coord[3 * i + axis];
+  c += dir;
+  Bead& b = beads_[i];
+  double* pos = axis == 0 ? &b.x : (axis == 1 ? &b.y : &b.z);
+  if (c >= g.n) {
+    c = 0;
+    *pos -= box_;
+  } else if (c < 0) {
+    c = g.n - 1;
+    *pos += box_;
+  }
+  g.insert(i);
+  ++counters_.cell;
+  // The trajectory is unchanged: the plate prediction stands, and so does the pair one if
+  // its partner has not changed course; only the newly adjacent layer of cells is new.
+  const bool pair_valid = p.partner != kNoPartner && counter_[p.partner] == p.partner_counter;
+  if (!pair_valid) {
+    predict_pairs(i, b, p);
+  } else {
+    int o[3] = {g.coord[3 * i], g.coord[3 * i + 1], g.coord[3 * i + 2]};
+    o[axis] = g.wrap(o[axis] + dir);
+    const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : (g.dims == 3 ? 2 : -1);
+    for (int du = -1; du <= 1; ++du) {
+      for (int dv = (v < 0 ? 0 : -1); dv <= (v < 0 ? 0 : 1); ++dv) {
+        int q[3] = {o[0], o[1], o[2]};
+        q[u] = g.wrap(q[u] + du);
+        if (v >= 0) q[v] = g.wrap(q[v] + dv);
+        scan_cell(i, b, g.index(q[0], q[1], g.dims == 3 ? q[2] : 0), p);
+      }
+    }
+  }
+  predict_cell(i, b, p);
+  schedule(i);
+}
+
+void Simulation::lift_off(std::uint32_t i) {
+  advance(i, now_);
+  const core::Plate plate = motion_[i] == Motion::RidingBottom ? core::Plate::Bottom : core::Plate::Top;
+  if (core::separating_acceleration(plates_, gravity_, plate, phase_at(now_)) < 0.0) {
+    // A rebase between the prediction and now shifted the lift-off instant by -T, which
+    // rounds: it can land an ulp before the plate lets go. Flying from there would be a
+    // zero-speed impact at once (a phantom impact, and a new ride). Keep riding and
+    // predict the lift-off again on this clock; the trajectory is unchanged.
+    ++counters_.recheck;
+    predict_wall(i, beads_[i], pending_[i]);
+    schedule(i);
+    return;
+  }
+  motion_[i] = Motion::Flying;
+  --riding_;
+  ++counter_[i];
+  ++counters_.liftoff;
+  predict_all_of(i);
+}
+
+void Simulation::process(std::uint32_t i) {
+  const double t = queue_.top_time();
+  now_ = std::max(now_, t);  // time never runs backwards
+  Pending& p = pending_[i];
+  if (p.pair <= t) {
+    if (p.partner == kNoPartner) {  // a riding horizon ends
+      ++counters_.recheck;
+      predict_pairs(i, at_now(i), p);
+      schedule(i);
+      return;
+    }
+    if (counter_[p.partner] != p.partner_counter) {
+      ++counters_.stale;
+      predict_pairs(i, at_now(i), p);
+      schedule(i);
+      return;
+    }
+    collide_pair(i, p.partner);
+    return;
+  }
+  if (p.wall <= t) {
+    if (p.wall_type == EventType::LiftOff) lift_off(i);
+    else impact_plate(i, p.wall_type == EventType::Bottom ? core::Plate::Bottom : core::Plate::Top);
+    return;
+  }
+  cross_cell(i);
+}
+
+void Simulation::rebase() {
+  const double dt = rebase_interval_;
+  for (auto& b : beads_) {
+    b.t -= dt;
+    b.last -= dt;
+  }
+  for (auto& p : pending_) {
+    p.pair -= dt;
+    p.cell -= dt;
+    p.wall -= dt;
+  }
+  queue_.shift(dt);
+  now_ -= dt;
+  ++epoch_;
+  if (epoch_ % kReorderRebases == 0) reorder();
+}
+
+double Simulation::next_sample_time() const {
+  double t = kNever;
+  for (const Observer* o : observers_) t = std::min(t, o->next_sample());
+  return t;
+}
+
+RunStatus Simulation::run_until(double until) {
+  while (true) {
+    const double base = double(epoch_) * rebase_interval_;
+    const double t_end = until - base;
+    const double t_sample = observers_.empty() ? kNever : next_sample_time() - base;
+    const double t_event = queue_.top_time();
+    const double t_global = std::min({t_end, t_sample, rebase_interval_});
+    if (t_global <= t_event) {
+      if (t_sample <= t_end && t_sample <= rebase_interval_) {
+        now_ = std::max(now_, t_sample);
+        for (Observer* o : observers_)
+          if (o->next_sample() - base <= now_) o->on_sample(*this);
+        continue;
+      }
+      if (rebase_interval_ <= t_end) {
+        now_ = rebase_interval_;
+        rebase();
+        continue;
+      }
+      now_ = std::max(now_, t_end);
+      return counters_.contact_failures > 0 ? RunStatus::Failed : RunStatus::Completed;
+    }
+    process(queue_.top());
+  }
+}
+
+InvariantReport Simulation::check_invariants(double tolerance) const {
+  InvariantReport r;
+  const Grid& g = *grid_;
+  std::vector<BeadView> views;
+  views.reserve(beads_.size());
+  for (std::uint32_t i = 0; i < beads_.size(); ++i) views.push_back(bead(i));
+  for (std::uint32_t i = 0; i < beads_.size(); ++i) {
+    const int cx = g.coord[3 * i], cy = g.coord[3 * i + 1], cz = g.coord[3 * i + 2];
+    const int zr = g.dims == 3 ? 1 : 0;
+    for (int oz = -zr; oz <= zr; ++oz)
+      for (int oy = -1; oy <= 1; ++oy)
+        for (int ox = -1; ox <= 1; ++ox) {
+          const int c = g.index(g.wrap(cx + ox), g.wrap(cy + oy), g.dims == 3 ? g.wrap(cz + oz) : 0);
+          for (std::int32_t j = g.head[c]; j >= 0; j = g.next[j]) {
+            if (std::uint32_t(j) <= i) continue;
+            const BeadView& a = views[i];
+            const BeadView& b = views[j];
+            const double dx = minimum_image(b.x - a.x, box_), dy = minimum_image(b.y - a.y, box_);
+            const double dz = geometry_ == Geometry::PeriodicCube ? minimum_image(b.z - a.z, box_) : b.z - a.z;
+            const double overlap = 1.0 - std::sqrt(dx * dx + dy * dy + dz * dz);
+            r.max_overlap = std::max(r.max_overlap, overlap);
+            if (overlap > tolerance) ++r.overlaps;
+          }
+        }
+    if (geometry_ == Geometry::Bilayer) {
+      const double phase = phase_at(now_);
+      const double below = plates_.contact_height(core::Plate::Bottom, phase) - views[i].z;
+      const double above = views[i].z - plates_.contact_height(core::Plate::Top, phase);
+      const double worst = std::max(below, above);
+      r.max_plate_penetration = std::max(r.max_plate_penetration, worst);
+      if (worst > tolerance) ++r.outside;
+    }
+  }
+  // No event missed: a fresh prediction of every bead finds no collision or impact before
+  // the queue's next event.
+  const double next = queue_.top_time();
+  for (std::uint32_t i = 0; i < beads_.size(); ++i) {
+    const Bead b = at_now(i);
+    Pending p{kNever, kNever, kNever, kNoPartner, 0, 0, 0, EventType::None, 0};
+    predict_pairs(i, b, p);
+    predict_wall(i, b, p);
+    const double slack = tolerance * rebase_interval_;
+    if ((p.partner != kNoPartner && p.pair < next - slack) ||
+        ((p.wall_type == EventType::Bottom || p.wall_type == EventType::Top) && p.wall < next - slack))
+      ++r.missed;
+  }
+  return r;
+}
+
+std::size_t Simulation::bytes() const noexcept {
+  const std::size_t n = beads_.size();
+  std::size_t total = n * (sizeof(Bead) + sizeof(std::uint32_t) * 2 + sizeof(std::uint8_t) + sizeof(Motion));
+  total += grid_->head.size() * sizeof(std::int32_t) + n * (2 + 3) * sizeof(std::int32_t);
+  total += queue_.bytes();
+  return total;
+}
+
+std::string Simulation::report() const {
+  std::ostringstream out;
+  const Counters& c = counters_;
+  out << to_string(geometry_) << ", " << beads_.size() << " beads, t = " << time() << ": " << c.events()
+      << " events (pair " << c.pair << ", bottom " << c.bottom << ", top " << c.top << ", cell " << c.cell
+      << ", lift-off " << c.liftoff << ", recheck " << c.recheck << ", stale " << c.stale << "); TC acted on "
+      << c.tc_pair << " pair and " << c.tc_plate << " plate collisions; " << c.ride_starts << " rides";
+  if (c.contact_failures) out << "; CONTACT SOLVER FAILURES " << c.contact_failures;
+  return out.str();
+}
+
+void Simulation::save(std::ostream& out) const {
+  put(out, kCheckpointMagic);
+  put(out, kCheckpointVersion);
+  const std::uint64_t n = beads_.size();
+  put(out, n);
+  put(out, epoch_);
+  put(out, now_);
+  put(out, counters_);
+  put_vec(out, beads_);
+  put_vec(out, counter_);
+  put_vec(out, id_);
+  put_vec(out, species_);
+  put_vec(out, motion_);
+  put_vec(out, grid_->coord);
+  // Cell lists in order (their order decides ties between equal predictions).
+  put_vec(out, grid_->head);
+  put_vec(out, grid_->next);
+  put_vec(out, grid_->prev);
+  put_vec(out, pending_);
+  std::ostringstream rng;
+  rng << rng_;
+  const std::string s = rng.str();
+  put(out, std::uint64_t(s.size()));
+  out.write(s.data(), std::streamsize(s.size()));
+  if (!out) throw std::runtime_error("checkpoint: write failed");
+}
+
+void Simulation::load(std::istream& in) {
+  std::uint32_t magic = 0, version = 0;
+  get(in, magic);
+  get(in, version);
+  if (magic != kCheckpointMagic || version != kCheckpointVersion)
+    throw std::runtime_error("checkpoint: not a syncseg checkpoint of this version");
+  std::uint64_t n = 0;
+  get(in, n);
+  if (n != beads_.size())
+    throw std::runtime_error("checkpoint: " + std::to_string(n) + " beads, the scene has " + std::to_string(beads_.size()));
+  get(in, epoch_);
+  get(in, now_);
+  get(in, counters_);
+  get_vec(in, beads_);
+  get_vec(in, counter_);
+  get_vec(in, id_);
+  get_vec(in, species_);
+  get_vec(in, motion_);
+  riding_ = std::count_if(motion_.begin(), motion_.end(), [](Motion m) { return m != Motion::Flying; });
+  get_vec(in, grid_->coord);
+  get_vec(in, grid_->head);
+  get_vec(in, grid_->next);
+  get_vec(in, grid_->prev);
+  get_vec(in, pending_);
+  if (pending_.size() != n) throw std::runtime_error("checkpoint: corrupt event table");
+  std::uint64_t len = 0;
+  get(in, len);
+  if (len > 1 << 20) throw std::runtime_error("checkpoint: corrupt generator state");
+  std::string s(len, '\0');
+  in.read(s.data(), std::streamsize(len));
+  std::istringstream rng(s);
+  rng >> rng_;
+  if (!in || !rng) throw std::runtime_error("checkpoint: truncated");
+  queue_.reset(n);
+  for (std::uint32_t i = 0; i < n; ++i) schedule(i);
+}
+
+}  // namespace syncseg::edmd

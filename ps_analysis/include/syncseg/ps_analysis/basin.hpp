@@ -1,0 +1,75 @@
+#pragma once
+// The third window level, unique attractor: every initial condition ends on the primary
+// period-1 orbit. Initial conditions are sampled in the (V, φ) plane of bottom impacts
+// (a stratified, seeded grid: incoming velocity V in [V_low, 0) relative to the orbit's
+// scale, phase φ in [0, 2π)), each run through core's engine for long enough that the
+// primary orbit's slowest transient, max|λ|^n, has decayed below the match tolerance;
+// then the final motion is classified.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "syncseg/ps_analysis/orbit_equations.hpp"
+#include "syncseg/ps_analysis/windows.hpp"
+
+namespace syncseg::ps {
+
+enum class Attractor : std::uint8_t {
+  Primary,         ///< the primary period-1 orbit
+  OtherPeriodOne,  ///< a different period-1 orbit (one bottom, one top impact per period)
+  PeriodN,         ///< a longer-period orbit (n = 2..max_period)
+  Riding,          ///< a cycle with chattering / riding on a plate
+  Undetermined     ///< none of these within the run (chaotic, or too slow to tell)
+};
+
+const char* to_string(Attractor a) noexcept;
+
+struct BasinOptions {
+  int velocity_samples = 12;        ///< grid rows in V
+  int phase_samples = 16;           ///< grid columns in φ
+  double velocity_span = 2.0;       ///< V in [-span·Γω_scale, 0), Γω_scale = max(Γω, √(gH))
+  int min_transient_periods = 200;  ///< at least this long before classifying
+  int max_transient_periods = 5000; ///< at most (near a boundary the transient diverges)
+  int record_periods = 16;          ///< periods inspected after the transient
+  int max_period = 8;               ///< longest period-n orbit recognised
+  double match_tolerance = 1e-6;    ///< relative tolerance on (V, φ) to call two impacts equal
+  std::uint64_t seed = 1;           ///< jitter of the stratified grid
+  void validate() const;
+};
+
+struct BasinResult {
+  double gamma = 0.0;
+  int samples = 0;
+  std::map<Attractor, int> counts;
+  int transient_periods = 0;   ///< used for every sample
+  double primary_fraction() const;
+  bool unique() const { return samples > 0 && primary_fraction() == 1.0; }
+  std::string report() const;
+};
+
+/// Sample the basin at Γ, given the primary orbit there (from the window scan).
+BasinResult sample_basin(const OrbitParams& params, const Orbit& primary, double primary_max_modulus,
+                         const BasinOptions& options = {});
+
+struct AttractorInterval {
+  double low = 0.0, high = 0.0;
+  double resolution = 0.0;      ///< bisection resolution on each end
+  std::string low_reason, high_reason;  ///< what is found just outside each end
+};
+
+struct AttractorWindow {
+  std::vector<AttractorInterval> intervals;
+  int basin_checks = 0;
+  std::string report() const;
+};
+
+/// Level 3: within each unique-period-1 interval, where the basin check passes. Each
+/// interval is probed on `coarse` evenly spaced Γ, then every pass/fail change is
+/// bisected to `resolution` (absolute, in Γ).
+AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowReport& windows,
+                                        const BasinOptions& basin = {}, int coarse = 8,
+                                        double resolution = 1e-3);
+
+}  // namespace syncseg::ps

@@ -1,0 +1,385 @@
+#include "syncseg/ps_analysis/orbit_solver.hpp"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_multiroots.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <boost/math/policies/policy.hpp>
+#include <boost/math/tools/minima.hpp>
+#include <boost/math/tools/toms748_solve.hpp>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <nlopt.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "syncseg/core/contact.hpp"
+
+namespace syncseg::ps {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// core's first-contact solver must place each impact where the orbit equations do, to
+// within this many periods: the two agree to ~1e-15 T for a real orbit, and any other
+// first contact (a plate crossed mid-flight) differs by a sizeable fraction of T.
+constexpr double kSolverAgreement = 1e-9;
+
+// Critical points of a gap closer than this (in periods) to a flight's ends are the
+// impacts themselves, not interior minima.
+constexpr double kEndExclusion = 1e-12;
+
+// Geometric samples T/2 ± T·2^-k, k in [first, last], around the pole of Γ(T1) at g > 0:
+// from about the uniform grid's spacing down to ~1e-13 T, where Γ is far beyond any range.
+constexpr int kPoleRefineFirst = 10;
+constexpr int kPoleRefineLast = 43;
+
+using QuietPolicy = boost::math::policies::policy<
+    boost::math::policies::evaluation_error<boost::math::policies::ignore_error>,
+    boost::math::policies::domain_error<boost::math::policies::ignore_error>>;
+
+template <class F>
+double bracketed_root(F f, double a, double b, double fa, double fb, double tol) {
+  if (fa == 0.0) return a;
+  if (fb == 0.0) return b;
+  boost::uintmax_t iters = 200;
+  auto close = [tol](double x, double y) { return std::abs(y - x) <= tol; };
+  const auto r = boost::math::tools::toms748_solve(f, a, b, fa, fb, close, iters, QuietPolicy());
+  return 0.5 * (r.first + r.second);
+}
+
+// The minimum of a unimodal function on [a, b], by repeated sampling: the true minimum
+// lies within one sample spacing of the least sample, so each round shrinks the interval
+// by kZoomSamples/2. Stops at width `tol` or as soon as a negative value is found.
+constexpr int kZoomSamples = 16;
+constexpr int kMaxZoomRounds = 40;
+
+template <class F>
+std::pair<double, double> zoom_minimum(F objective, double a, double b, double tol) {
+  double best_x = 0.5 * (a + b), best = objective(best_x);
+  for (int round = 0; round < kMaxZoomRounds && b - a > tol && !(best < 0.0); ++round) {
+    const double h = (b - a) / kZoomSamples;
+    for (int j = 0; j <= kZoomSamples; ++j) {
+      const double x = a + h * j;
+      const double v = objective(x);
+      if (v < best) {
+        best = v;
+        best_x = x;
+      }
+    }
+    a = std::max(a, best_x - h);
+    b = std::min(b, best_x + h);
+  }
+  return {best_x, best};
+}
+
+}  // namespace
+
+std::string Admissibility::report() const {
+  std::ostringstream out;
+  out.precision(6);
+  out << (admissible() ? "admissible" : "NOT admissible") << " (approach bottom " << approach_bottom << ", top "
+      << approach_top << ", clearance " << clearance << (solver_agrees ? ", solver agrees)" : ", solver disagrees)");
+  return out.str();
+}
+
+double flight_clearance(const core::FlightGap& gap, double tau) {
+  const auto& plates = gap.plates();
+  const double omega = plates.omega;
+  const double accel = plates.amplitude * omega * omega;
+  const double ratio = accel > 0.0 ? gap.gravity() / accel : kInf;
+  const double period = kTwoPi / omega;
+  const double end_gap = kEndExclusion * period;
+
+  // A departure with zero relative speed: the gap grows only if the curvature lets it.
+  double least = kInf;
+  if (gap.bottom(0.0) <= 0.0 && gap.bottom_rate(0.0) == 0.0 && gap.bottom_curvature(0.0) < 0.0) least = 0.0;
+  if (gap.top(0.0) <= 0.0 && gap.top_rate(0.0) == 0.0 && gap.bottom_curvature(0.0) > 0.0) least = 0.0;
+
+  // Piece ends: inflections of the gaps (sin φ = g/(Γω²)) inside (0, tau).
+  std::vector<double> cuts{0.0};
+  if (ratio < 1.0) {
+    const double alpha = std::asin(ratio);
+    const double phase0 = gap.start_phase();
+    const double turns_end = (phase0 + omega * tau) / kTwoPi + 1.0;
+    for (double k = 0.0; k <= turns_end; k += 1.0)
+      for (const double theta : {alpha, std::numbers::pi - alpha}) {
+        const double s = (theta + kTwoPi * k - phase0) / omega;
+        if (s > 0.0 && s < tau) cuts.push_back(s);
+      }
+  }
+  cuts.push_back(tau);
+  std::sort(cuts.begin(), cuts.end());
+
+  auto rate = [&](double s) { return gap.bottom_rate(s); };
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double p = cuts[i], q = cuts[i + 1];
+    if (q <= p) continue;
+    const double rp = rate(p), rq = rate(q);
+    if ((rp < 0.0) == (rq < 0.0) || rp == 0.0 || rq == 0.0) continue;
+    const double c = bracketed_root(rate, p, q, rp, rq, 1e-16 * period);
+    if (c <= end_gap || c >= tau - end_gap) continue;
+    // Bottom rate - -> +: a minimum of the bottom gap; + -> -: a minimum of the top gap.
+    least = std::min(least, rp < 0.0 ? gap.bottom(c) : gap.top(c));
+  }
+  return least;
+}
+
+Admissibility check_admissibility(const OrbitParams& params, const Orbit& o) {
+  Admissibility a;
+  const double omega = params.omega();
+  const double u1 = o.gamma * omega * std::cos(o.phi1);
+  const double u2 = o.gamma * omega * std::cos(o.phi2);
+  a.approach_bottom = u1 - o.V;
+  a.approach_top = o.V_top - u2;
+  const core::BeadPlateParams bp = params.at(o.gamma);
+  const core::PlateMotion plates = core::PlateMotion::of(bp);
+  const core::FlightStart up{plates.contact_height(core::Plate::Bottom, o.phi1), o.w1, o.phi1};
+  const core::FlightStart down{plates.contact_height(core::Plate::Top, o.phi2), o.w2, o.phi2};
+  const core::FlightGap gap_up(plates, params.gravity, up), gap_down(plates, params.gravity, down);
+  a.clearance = std::min(flight_clearance(gap_up, o.T1), flight_clearance(gap_down, o.T2));
+
+  const core::ContactSolver solver(bp);
+  const double tol = kSolverAgreement * params.period();
+  const core::Contact c_up = solver.first_contact(up);
+  const core::Contact c_down = solver.first_contact(down);
+  a.solver_agrees = c_up.found() && c_up.plate == core::Plate::Top && std::abs(c_up.time - o.T1) <= tol &&
+                    c_down.found() && c_down.plate == core::Plate::Bottom && std::abs(c_down.time - o.T2) <= tol;
+  return a;
+}
+
+void OrbitSolverOptions::validate() const {
+  if (grid < 16) throw core::ParameterError("orbit_solver.grid", grid, ">= 16");
+  core::require_in_closed("orbit_solver.time_tolerance", time_tolerance, 1e-17, 1e-6);
+  core::require_in_closed("orbit_solver.edge", edge, 1e-15, 1e-2);
+}
+
+std::size_t OrbitSet::admissible_count() const {
+  return std::size_t(std::count_if(orbits.begin(), orbits.end(), [](const auto& o) { return o.admissible(); }));
+}
+
+std::size_t OrbitSet::stable_count() const {
+  return std::size_t(
+      std::count_if(orbits.begin(), orbits.end(), [](const auto& o) { return o.admissible() && o.stable(); }));
+}
+
+std::string OrbitSet::report() const {
+  std::ostringstream out;
+  out.precision(10);
+  out << "Gamma = " << gamma << ": " << orbits.size() << " solutions, " << admissible_count() << " admissible, "
+      << stable_count() << " stable; max scaled residual " << max_residual << "\n";
+  for (const auto& o : orbits) {
+    out << "  " << o.orbit.report() << "\n    " << o.multipliers.report() << "; " << o.admissibility.report()
+        << "; residual " << o.residual << "\n";
+  }
+  return out.str();
+}
+
+OrbitInfo analyse_orbit(const OrbitParams& params, const Orbit& orbit) {
+  OrbitInfo info;
+  info.orbit = orbit;
+  info.D = orbit_jacobian(params, orbit);
+  info.multipliers = multipliers(info.D);
+  info.admissibility = check_admissibility(params, orbit);
+  info.residual =
+      scaled_residual(params, orbit.gamma, orbit_residuals(params, orbit.gamma, orbit.V, orbit.phi1, orbit.T1));
+  info.recovery_time = recovery_time(info.multipliers, params.period());
+  return info;
+}
+
+namespace {
+
+struct PolishData {
+  const OrbitParams* params;
+  double gamma;
+};
+
+int polish_residuals(const gsl_vector* x, void* data, gsl_vector* f) {
+  const auto* d = static_cast<const PolishData*>(data);
+  const Eigen::Vector3d r =
+      orbit_residuals(*d->params, d->gamma, gsl_vector_get(x, 0), gsl_vector_get(x, 1), gsl_vector_get(x, 2));
+  const double v_scale = d->gamma * d->params->omega() + 1.0;
+  const double z_scale = d->params->room + d->gamma;
+  gsl_vector_set(f, 0, r(0) / v_scale);
+  gsl_vector_set(f, 1, r(1) / z_scale);
+  gsl_vector_set(f, 2, r(2) / z_scale);
+  return GSL_SUCCESS;
+}
+
+// GSL's hybrid multiroot solver on (V, φ1, T1), started at the orbit: the second route.
+void polish(const OrbitParams& params, OrbitInfo& info) {
+  gsl_set_error_handler_off();
+  PolishData data{&params, info.orbit.gamma};
+  gsl_multiroot_function fn{&polish_residuals, 3, &data};
+  std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> x(gsl_vector_alloc(3), &gsl_vector_free);
+  gsl_vector_set(x.get(), 0, info.orbit.V);
+  gsl_vector_set(x.get(), 1, info.orbit.phi1);
+  gsl_vector_set(x.get(), 2, info.orbit.T1);
+  std::unique_ptr<gsl_multiroot_fsolver, decltype(&gsl_multiroot_fsolver_free)> s(
+      gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, 3), &gsl_multiroot_fsolver_free);
+  gsl_multiroot_fsolver_set(s.get(), &fn, x.get());
+  for (int iter = 0; iter < 50; ++iter) {
+    if (gsl_multiroot_test_residual(s->f, 1e-15) == GSL_SUCCESS) break;
+    if (gsl_multiroot_fsolver_iterate(s.get()) != GSL_SUCCESS) break;
+  }
+  const double V = gsl_vector_get(s->x, 0), phi1 = gsl_vector_get(s->x, 1), T1 = gsl_vector_get(s->x, 2);
+  info.polish_residual = scaled_residual(params, info.orbit.gamma, orbit_residuals(params, info.orbit.gamma, V, phi1, T1));
+  info.polish_shift = std::max(std::abs(phi1 - info.orbit.phi1), std::abs(T1 - info.orbit.T1) * params.omega());
+}
+
+}  // namespace
+
+OrbitSet all_orbits(const OrbitParams& params, double gamma, const OrbitSolverOptions& options) {
+  options.validate();
+  core::require_non_negative("drive.amplitude", gamma);
+  const OrbitFamily family(params);
+  OrbitSet set;
+  set.gamma = gamma;
+  const double T = params.period();
+  const double tol = options.time_tolerance * T;
+
+  auto excess = [&](double T1) {
+    ++set.family_evaluations;
+    const auto p = family.at(T1);
+    return p.regular ? p.gamma - gamma : std::numeric_limits<double>::quiet_NaN();
+  };
+  std::vector<double> t;
+  for (int i = 0; i < options.grid; ++i)
+    t.push_back(T * (options.edge + (1.0 - 2.0 * options.edge) * double(i) / double(options.grid - 1)));
+  if (params.gravity > 0.0) {
+    // M(T1) is singular at T1 = T/2 for every g; at g > 0 that is a pole of Γ(T1), and
+    // the fold where the primary orbit is born approaches it as g/(Γω²) -> 0, within one
+    // uniform cell of it (f >~ 400 for ε = 0.5): the pair of orbits born there was then
+    // missed (the extremum search below straddled the pole). Geometric samples towards
+    // the pole put every such fold between finite samples.
+    for (int k = kPoleRefineFirst; k <= kPoleRefineLast; ++k) {
+      t.push_back(0.5 * T - std::ldexp(T, -k));
+      t.push_back(0.5 * T + std::ldexp(T, -k));
+    }
+    std::sort(t.begin(), t.end());
+  }
+  const int n = int(t.size());
+  std::vector<double> f(t.size());
+  for (int i = 0; i < n; ++i) f[i] = excess(t[i]);
+  std::vector<double> roots;
+  for (int i = 0; i < n; ++i) {
+    if (f[i] == 0.0) roots.push_back(t[i]);
+    if (i + 1 < n && std::isfinite(f[i]) && std::isfinite(f[i + 1]) && f[i] != 0.0 && f[i + 1] != 0.0 &&
+        (f[i] < 0.0) != (f[i + 1] < 0.0))
+      roots.push_back(bracketed_root(excess, t[i], t[i + 1], f[i], f[i + 1], tol));
+    // Two roots hidden in the cells around a discrete extremum of Γ(T1).
+    if (i > 0 && i + 1 < n && std::isfinite(f[i - 1]) && std::isfinite(f[i]) && std::isfinite(f[i + 1])) {
+      const bool is_min = f[i] <= f[i - 1] && f[i] <= f[i + 1] && f[i] > 0.0 && f[i - 1] > 0.0 && f[i + 1] > 0.0;
+      const bool is_max = f[i] >= f[i - 1] && f[i] >= f[i + 1] && f[i] < 0.0 && f[i - 1] < 0.0 && f[i + 1] < 0.0;
+      if (is_min || is_max) {
+        const double sign = is_min ? 1.0 : -1.0;
+        auto objective = [&](double T1) {
+          const double e = excess(T1);
+          return std::isfinite(e) ? sign * e : kInf;
+        };
+        boost::uintmax_t iters = 200;
+        auto m = boost::math::tools::brent_find_minima(objective, t[i - 1], t[i + 1], 52, iters);
+        if (!(m.second < 0.0)) {
+          // Brent's method can stop short of a sharp extremum (a fold next to the pole of
+          // Γ(T1) is ~1e-6 T wide): confirm by zooming on sampled minima.
+          const auto z = zoom_minimum(objective, t[i - 1], t[i + 1], tol);
+          if (z.second < m.second) m = z;
+        }
+        const double fm = sign * m.second;
+        if (std::isfinite(fm) && (fm < 0.0) != (f[i] < 0.0)) {
+          roots.push_back(bracketed_root(excess, t[i - 1], m.first, f[i - 1], fm, tol));
+          roots.push_back(bracketed_root(excess, m.first, t[i + 1], fm, f[i + 1], tol));
+        } else if (std::abs(fm) <= 1e-14 * std::max(gamma, 1e-300)) {
+          roots.push_back(m.first);  // a double root: Γ sits exactly on a fold
+        }
+      }
+    }
+  }
+  std::sort(roots.begin(), roots.end());
+  roots.erase(std::unique(roots.begin(), roots.end(), [&](double a, double b) { return std::abs(a - b) <= 4.0 * tol; }),
+              roots.end());
+
+  for (const double T1 : roots) {
+    const auto p = family.at(T1);
+    if (!p.regular) continue;
+    OrbitInfo info = analyse_orbit(params, complete_orbit(params, gamma, p.phi1, T1));
+    if (options.polish) polish(params, info);
+    set.orbits.push_back(info);
+  }
+
+  // g = 0: the symmetric orbits fill the line m·y = h at T1 = T/2 (M(T/2) has rank one).
+  if (params.gravity == 0.0) {
+    Eigen::Matrix2d M;
+    Eigen::Vector2d c;
+    family.system(0.5 * T, M, c);
+    const Eigen::Vector2d m = M.row(0).transpose();
+    const double h = c(0);
+    const Eigen::Vector2d y0 = (h / m.squaredNorm()) * m;
+    const Eigen::Vector2d along(-m(1) / m.norm(), m(0) / m.norm());
+    const double d2 = gamma * gamma - y0.squaredNorm();
+    if (d2 >= 0.0) {
+      const double d = std::sqrt(d2);
+      for (const double s : d > 0.0 ? std::vector<double>{-d, d} : std::vector<double>{0.0}) {
+        const Eigen::Vector2d y = y0 + s * along;
+        OrbitInfo info = analyse_orbit(params, complete_orbit(params, gamma, std::atan2(y(1), y(0)), 0.5 * T));
+        info.symmetric_line = true;
+        if (options.polish) polish(params, info);
+        set.orbits.push_back(info);
+      }
+    }
+  }
+  std::sort(set.orbits.begin(), set.orbits.end(), [](const auto& a, const auto& b) { return a.orbit.T1 < b.orbit.T1; });
+  for (const auto& o : set.orbits) set.max_residual = std::max(set.max_residual, o.residual);
+  return set;
+}
+
+std::vector<Orbit> global_residual_search(const OrbitParams& params, double gamma, int starts, double tolerance) {
+  params.validate();
+  const double T = params.period();
+  // Objective: squared scaled residuals of (ii), (iii) with V from (i), over x = (φ1, T1/T).
+  auto objective = [&](const std::vector<double>& x) {
+    const Orbit o = complete_orbit(params, gamma, x[0], x[1] * T);
+    const Eigen::Vector3d r = orbit_residuals(params, gamma, o.V, o.phi1, o.T1);
+    const double z = params.room + gamma;
+    return (r(1) / z) * (r(1) / z) + (r(2) / z) * (r(2) / z);
+  };
+  struct Ctx {
+    decltype(objective)* f;
+  } ctx{&objective};
+  auto trampoline = [](const std::vector<double>& x, std::vector<double>&, void* data) {
+    return (*static_cast<Ctx*>(data)->f)(x);
+  };
+  std::vector<Orbit> found;
+  const int side = std::max(2, int(std::sqrt(double(starts))));
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j) {
+      nlopt::opt opt(nlopt::LN_BOBYQA, 2);
+      opt.set_lower_bounds({-2.0 * std::numbers::pi, 1e-9});
+      opt.set_upper_bounds({2.0 * std::numbers::pi, 1.0 - 1e-9});
+      opt.set_min_objective(trampoline, &ctx);
+      opt.set_ftol_abs(1e-30);
+      opt.set_xtol_rel(1e-15);
+      opt.set_maxeval(2000);
+      std::vector<double> x{-std::numbers::pi + kTwoPi * (i + 0.5) / side, (j + 0.5) / side};
+      double value = kInf;
+      try {
+        opt.optimize(x, value);
+      } catch (const std::exception&) {
+        // Roundoff-limited stops are fine; the value is checked below.
+        value = objective(x);
+      }
+      if (!(std::sqrt(value) < tolerance)) continue;
+      const Orbit o = complete_orbit(params, gamma, std::remainder(x[0], kTwoPi), x[1] * T);
+      const bool seen = std::any_of(found.begin(), found.end(), [&](const Orbit& f) {
+        return std::abs(std::remainder(f.phi1 - o.phi1, kTwoPi)) < 1e-6 && std::abs(f.T1 - o.T1) < 1e-6 * T;
+      });
+      if (!seen) found.push_back(o);
+    }
+  std::sort(found.begin(), found.end(), [](const Orbit& a, const Orbit& b) { return a.T1 < b.T1; });
+  return found;
+}
+
+}  // namespace syncseg::ps

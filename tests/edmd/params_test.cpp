@@ -1,0 +1,214 @@
+// SystemParams: the paper's defaults, the elastic cube, and validate()'s errors, each of
+// which names the offending key (the name a user would write in a scene file).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "syncseg/edmd/params.hpp"
+#include "syncseg/edmd/simulation.hpp"
+
+using namespace syncseg;
+using namespace syncseg::edmd;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+// `p` must fail validate() -- and the Simulation constructor -- with a ParameterError
+// naming `key` (in name() and in the message).
+void require_rejected(const SystemParams& p, const std::string& key) {
+  INFO("expecting a ParameterError for " << key);
+  bool thrown = false;
+  try {
+    p.validate();
+  } catch (const core::ParameterError& e) {
+    thrown = true;
+    CHECK(e.name() == key);
+    CHECK(contains(e.what(), key));
+    CHECK_FALSE(e.allowed().empty());
+  }
+  CHECK(thrown);
+  CHECK_THROWS_AS(Simulation(p), core::ParameterError);
+}
+
+SystemParams small_bilayer() {
+  SystemParams p = paper_bilayer();
+  p.box = 10.0;
+  p.counts = {30, 30};
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("params: paper_bilayer() is the paper's system and valid", "[params]") {
+  const SystemParams p = paper_bilayer();
+  REQUIRE_NOTHROW(p.validate());
+  CHECK(p.geometry == Geometry::Bilayer);
+  CHECK(p.total() == 3136);
+  CHECK(p.counts.size() == 2);
+  CHECK(p.counts[0] == p.counts[1]);
+  CHECK(p.box == 60.0);
+  CHECK(p.room == 0.5);  // h = 1.5
+  CHECK(p.drive.amplitude == 0.1);
+  CHECK(p.drive.frequency == 50.0);
+  CHECK(p.period() == 1.0 / 50.0);
+  CHECK(p.gravity == 980.0);
+  CHECK(p.restitution.plate[0] == 0.5);
+  CHECK(p.restitution.plate[1] == 0.8);
+  CHECK(p.restitution.pair[0][0] == 0.5);
+  CHECK(p.restitution.pair[1][1] == 0.8);
+  CHECK(p.restitution.pair[0][1] == 0.7);
+  CHECK(p.restitution.pair[1][0] == 0.7);
+  CHECK(p.tc > 0.0);
+  CHECK(p.tc < 0.01 * p.period());  // far below the flight time between plates
+  CHECK(std::string(to_string(Geometry::Bilayer)) == "bilayer");
+  CHECK(std::string(to_string(Geometry::PeriodicCube)) == "periodic cube");
+}
+
+TEST_CASE("params: elastic_cube has the requested packing fraction, no gravity, ε = 1", "[params]") {
+  const double phi = GENERATE(0.01, 0.05, 0.3);
+  const std::int64_t n = GENERATE(64, 1000);
+  const SystemParams p = elastic_cube(n, phi, 9);
+  REQUIRE_NOTHROW(p.validate());
+  CHECK(p.geometry == Geometry::PeriodicCube);
+  CHECK(p.gravity == 0.0);
+  CHECK(p.total() == n);
+  CHECK(p.seed == 9);
+  CHECK(p.tc == 0.0);
+  CHECK(p.restitution.size() == 1);
+  CHECK(p.restitution.plate[0] == 1.0);
+  CHECK(p.restitution.pair[0][0] == 1.0);
+  // n beads of volume π/6 fill a fraction φ of L³ (to the rounding of a cube root).
+  const double measured = double(n) * std::numbers::pi / 6.0 / std::pow(p.box, 3);
+  CHECK(measured == Approx(phi).epsilon(1e-13));
+}
+
+TEST_CASE("params: elastic_cube rejects impossible packing fractions", "[params]") {
+  for (const double phi : {0.0, -0.1, 0.5, kNaN}) {
+    INFO("phi = " << phi);
+    CHECK_THROWS_AS(elastic_cube(100, phi), core::ParameterError);
+    try {
+      elastic_cube(100, phi);
+    } catch (const core::ParameterError& e) {
+      CHECK(e.name() == "packing_fraction");
+    }
+  }
+}
+
+TEST_CASE("params: total() sums the species", "[params]") {
+  SystemParams p = paper_bilayer();
+  p.counts = {3, 0};
+  CHECK(p.total() == 3);
+  p.restitution.species = {"A", "B", "C"};
+  p.restitution.plate = {0.5, 0.6, 0.7};
+  p.restitution.pair = {{0.5, 0.5, 0.5}, {0.5, 0.6, 0.6}, {0.5, 0.6, 0.7}};
+  p.counts = {1, 2, 4};
+  CHECK(p.total() == 7);
+  p.box = 10.0;
+  CHECK_NOTHROW(p.validate());
+}
+
+TEST_CASE("params: restitution above 1 names the species or the pair", "[params]") {
+  SystemParams p = small_bilayer();
+  p.restitution.plate[1] = 1.2;
+  require_rejected(p, "species.B.restitution");
+  p = small_bilayer();
+  p.restitution.pair[0][1] = p.restitution.pair[1][0] = 1.01;
+  require_rejected(p, "restitution.pair.AB");
+  p = small_bilayer();
+  p.restitution.pair[0][0] = -0.1;
+  require_rejected(p, "restitution.pair.AA");
+}
+
+TEST_CASE("params: the gap must hold a single layer, 0 < H < 1", "[params]") {
+  for (const double h : {1.0, 1.5, 0.0, -0.2, kNaN}) {
+    INFO("H = " << h);
+    SystemParams p = small_bilayer();
+    p.room = h;
+    require_rejected(p, "gap.H");
+  }
+  SystemParams p = small_bilayer();
+  p.room = 0.999;
+  CHECK_NOTHROW(p.validate());
+}
+
+TEST_CASE("params: species counts", "[params]") {
+  SystemParams p = small_bilayer();
+  p.counts = {10, -1};
+  require_rejected(p, "species.B.count");
+  p.counts = {10};
+  require_rejected(p, "counts.size");
+  p.counts = {0, 0};
+  require_rejected(p, "beads");
+  p.counts = {0, 5};  // an empty species is allowed
+  CHECK_NOTHROW(p.validate());
+  CHECK_NOTHROW(Simulation(p));
+}
+
+TEST_CASE("params: too many beads for the box", "[params]") {
+  SystemParams p = small_bilayer();  // L = 10: at most 10² beads in the layer
+  p.counts = {50, 50};
+  CHECK_NOTHROW(p.validate());
+  CHECK_NOTHROW(Simulation(p));
+  p.counts = {50, 51};
+  require_rejected(p, "beads");
+
+  SystemParams c = elastic_cube(64, 0.1);
+  c.box = 5.5;  // at most floor(L)³ = 125 beads
+  c.counts = {125};
+  CHECK_NOTHROW(c.validate());
+  CHECK_NOTHROW(Simulation(c));
+  c.counts = {126};
+  require_rejected(c, "beads");
+}
+
+TEST_CASE("params: gravity is non-negative, and zero in the periodic cube", "[params]") {
+  SystemParams c = elastic_cube(100, 0.05);
+  c.gravity = 980.0;
+  require_rejected(c, "gravity");
+  SystemParams p = small_bilayer();
+  p.gravity = -1.0;
+  require_rejected(p, "gravity");
+  p.gravity = 0.0;  // the analytic limit is allowed between plates
+  CHECK_NOTHROW(p.validate());
+}
+
+TEST_CASE("params: box, drive and model parameters", "[params]") {
+  SystemParams p = small_bilayer();
+  p.box = 2.5;
+  p.counts = {1, 1};
+  require_rejected(p, "box");
+  p.box = kNaN;
+  require_rejected(p, "box");
+  p.box = 3.0;  // three cells across
+  CHECK_NOTHROW(p.validate());
+
+  p = small_bilayer();
+  p.drive.frequency = 0.0;
+  require_rejected(p, "drive.frequency");
+  p = small_bilayer();
+  p.drive.amplitude = -0.1;
+  require_rejected(p, "drive.amplitude");
+  p = small_bilayer();
+  p.tc = -1e-6;
+  require_rejected(p, "tc");
+  p = small_bilayer();
+  p.roughness = -1.0;
+  require_rejected(p, "roughness");
+  p = small_bilayer();
+  p.initial_speed = kNaN;
+  require_rejected(p, "initial_speed");
+
+  SystemParams c = elastic_cube(27, 0.05);
+  c.box = 2.0;
+  c.counts = {8};
+  require_rejected(c, "box");
+}

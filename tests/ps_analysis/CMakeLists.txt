@@ -1,0 +1,17 @@
+# tests/ps_analysis: unit tests of syncseg::ps_analysis, one executable per unit, plus
+# regression tests for bugs found by them. Test cases tagged [long] are skipped under the
+# sanitizers (see the lead's CI labels).
+syncseg_add_test(ps_orbit_equations_test SOURCES orbit_equations_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_orbit_solver_test SOURCES orbit_solver_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_jacobian_test SOURCES jacobian_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_windows_test SOURCES windows_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_closed_forms_test SOURCES closed_forms_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_basin_test SOURCES basin_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_window_map_test SOURCES window_map_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_phase_histogram_test SOURCES phase_histogram_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_window_singular_midpoint_test
+                 SOURCES regression_window_singular_midpoint_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_unique_pitchfork_kind_test
+                 SOURCES regression_unique_pitchfork_kind_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_orbits_near_pole_test
+                 SOURCES regression_orbits_near_pole_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)

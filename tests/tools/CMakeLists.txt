@@ -1,0 +1,17 @@
+# tests/tools: the syncseg program's support library, and the program end to end.
+if(NOT TARGET syncseg_tools)
+  return()  # SYNCSEG_BUILD_TOOLS=OFF
+endif()
+
+syncseg_add_test(tools_scene_test SOURCES tools_scene_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_csv_test SOURCES tools_csv_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_output_test SOURCES tools_output_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_ensemble_test SOURCES tools_ensemble_test.cpp LIBS syncseg_tools)
+
+# The end-to-end test runs the built program; its path comes through a generated header
+# (not a -D flag, which would not match the precompiled Catch2 header's flags).
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/syncseg_program.hpp
+     CONTENT "#pragma once\n#define SYNCSEG_PROGRAM \"$<TARGET_FILE:syncseg>\"\n")
+syncseg_add_test(tools_cli_test SOURCES tools_cli_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_cli_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_cli_test syncseg)

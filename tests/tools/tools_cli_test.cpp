@@ -1,0 +1,198 @@
+// End to end: the built `syncseg` program on tiny scenes. Exit status 0 with the outputs
+// in place; 2 with one file:line message (or flag message) and nothing written for bad
+// input; 1 with nothing written when the run itself fails.
+
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "syncseg_program.hpp"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+
+namespace {
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+// A private directory per test case (ctest runs them as separate, possibly parallel, processes).
+class Workspace {
+ public:
+  explicit Workspace(const std::string& name)
+      : dir_(fs::temp_directory_path() / ("syncseg_cli_test_" + std::to_string(::getpid()) + "_" + name)) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  ~Workspace() { fs::remove_all(dir_); }
+  const fs::path& dir() const { return dir_; }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  // Runs `syncseg <args>` in the workspace; `env` is prepended (e.g. "PATH=/x:$PATH").
+  Result run(const std::string& args, const std::string& env = "") const {
+    const std::string command = "cd '" + dir_.string() + "' && " + env + (env.empty() ? "" : " ") + "'" +
+                                SYNCSEG_PROGRAM + "' " + args + " > stdout.txt 2> stderr.txt";
+    const int raw = std::system(command.c_str());
+    Result r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = read_all(dir_ / "stdout.txt");
+    r.err = read_all(dir_ / "stderr.txt");
+    return r;
+  }
+
+ private:
+  fs::path dir_;
+};
+
+const char* kTinyScene = R"(name = "tiny"
+[species.A]
+restitution = 0.5
+beads = 3
+[species.B]
+restitution = 0.8
+beads = 2
+[run]
+transient = 2
+periods = 3
+[observe.altitude]
+samples_per_period = 4
+[observe.impacts]
+[observe.phase_spread]
+[output]
+dir = "results"
+)";
+
+}  // namespace
+
+TEST_CASE("a tiny scene runs and writes its CSVs with full headers") {
+  const Workspace ws("tiny");
+  ws.write("tiny.toml", kTinyScene);
+  const Result r = ws.run("bounce tiny.toml --quiet");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("species A"));
+  CHECK_THAT(r.out, Contains("species B"));
+  CHECK_THAT(r.out, Contains("wrote results/altitude.csv"));
+  const std::string altitude = read_all(ws.dir() / "results" / "altitude.csv");
+  CHECK_THAT(altitude, StartsWith("# program = syncseg "));
+  CHECK_THAT(altitude, Contains("# command = syncseg bounce tiny.toml --quiet\n"));
+  CHECK_THAT(altitude, Contains("# scene = tiny.toml\n"));
+  CHECK_THAT(altitude, Contains("# drive.amplitude = 0.1 [bead diameters]\n"));
+  CHECK_THAT(altitude, Contains("# species.B.restitution = 0.8\n"));
+  CHECK_THAT(altitude, Contains("\nt,bead,species,z\n"));
+  // 5 beads x (4 samples x 3 periods + 1): header lines start with '#', then one column row.
+  std::istringstream lines(altitude);
+  int data = 0;
+  for (std::string line; std::getline(lines, line);) data += (!line.empty() && line[0] != '#') ? 1 : 0;
+  CHECK(data == 1 + 5 * 13);
+  CHECK_THAT(read_all(ws.dir() / "results" / "impacts.csv"), Contains("\nt,phase,plate,kind,v_before,v_after,bead,species\n"));
+  CHECK(fs::exists(ws.dir() / "results" / "phase_spread.csv"));
+  // No temporaries left.
+  for (const auto& e : fs::directory_iterator(ws.dir() / "results")) CHECK(e.path().filename().string()[0] != '.');
+}
+
+TEST_CASE("a scene with a typo exits 2 with file:line, and writes nothing") {
+  const Workspace ws("typo");
+  ws.write("typo.toml", "name = \"typo\"\n[drive]\namplitude = 0.1\nfrequncy = 50\n[observe.impacts]\n");
+  const Result r = ws.run("bounce typo.toml");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, StartsWith("typo.toml:4: unknown key 'drive.frequncy' (did you mean 'drive.frequency'?)"));
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(ws.dir() / "out"));
+}
+
+TEST_CASE("flags alone make a scene, and override one") {
+  const Workspace ws("flags");
+  const Result alone = ws.run("bounce --eps 0.5 --gamma 0.1 --f 50 --periods 5 --beads 2");
+  INFO(alone.err);
+  CHECK(alone.status == 0);
+  CHECK_THAT(alone.out, Contains("species A (ε = 0.5, 2 beads)"));
+  CHECK_FALSE(fs::exists(ws.dir() / "out"));  // nothing asked for, nothing written
+
+  ws.write("tiny.toml", kTinyScene);
+  const Result over = ws.run("bounce tiny.toml --gamma 0.12 --periods 2 --out elsewhere -q");
+  INFO(over.err);
+  REQUIRE(over.status == 0);
+  const std::string altitude = read_all(ws.dir() / "elsewhere" / "altitude.csv");
+  CHECK_THAT(altitude, Contains("# drive.amplitude = 0.12 [bead diameters]\n"));
+  CHECK_THAT(altitude, Contains("# run.periods = 2 [periods]\n"));
+  CHECK_FALSE(fs::exists(ws.dir() / "results"));
+}
+
+TEST_CASE("flag values are range-checked with the scene's messages") {
+  const Workspace ws("flagrange");
+  const Result r = ws.run("bounce --gamma -1");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, StartsWith("--gamma: key 'drive.amplitude' = -1 is out of range: allowed >= 0"));
+  const Result unknown = ws.run("bounce --gama 0.1");
+  CHECK(unknown.status == 2);
+  CHECK_THAT(unknown.err, Contains("--gama"));
+}
+
+TEST_CASE("a run that fails (here: gnuplot) exits 1 and leaves no files") {
+  const Workspace ws("gnuplot");
+  fs::create_directories(ws.dir() / "bin");
+  const fs::path fake = ws.write("bin/gnuplot", "#!/bin/sh\necho 'fake gnuplot: no' >&2\nexit 1\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  ws.write("tiny.toml", std::string(kTinyScene) + "[observe.figure]\n");
+  const Result r = ws.run("bounce tiny.toml -q", "PATH=\"" + (ws.dir() / "bin").string() + ":$PATH\"");
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Contains("gnuplot failed"));
+  CHECK_FALSE(fs::exists(ws.dir() / "results"));
+}
+
+TEST_CASE("a run the engine cannot finish exits 1 and leaves no files") {
+  const Workspace ws("engine");
+  // One monotone piece per solve is too few: the contact solver gives up at once.
+  ws.write("tiny.toml", std::string(kTinyScene) + "[contact]\nmax_pieces = 1\n");
+  const Result r = ws.run("bounce tiny.toml -q");
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Contains("contact solver gave up"));
+  CHECK_FALSE(fs::exists(ws.dir() / "results"));
+}
+
+TEST_CASE("every subcommand has --help") {
+  const Workspace ws("help");
+  for (const char* cmd : {"--help", "bounce --help", "bench --help", "bench core --help"}) {
+    const Result r = ws.run(cmd);
+    INFO(cmd);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Contains("Usage:"));
+  }
+  CHECK(ws.run("bounce --scene-keys").status == 0);
+}
+
+TEST_CASE("bench core runs in a tiny configuration and writes its CSV") {
+  const Workspace ws("bench");
+  const Result r = ws.run("bench core --quick --configurations 4 --periods 40 --repeats 1 --min-seconds 0 "
+                          "--csv bench/core.csv -q");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("solves/s"));
+  CHECK_THAT(r.out, Contains("impacts/s"));
+  const std::string csv = read_all(ws.dir() / "bench" / "core.csv");
+  CHECK_THAT(csv, StartsWith("# program = syncseg "));
+  CHECK_THAT(csv, Contains("\nbenchmark,case,parameters,time_tolerance,"));
+  CHECK_THAT(csv, Contains("\ncontact,paper,"));
+  CHECK_THAT(csv, Contains("\nengine,paper A (eps = 0.5),"));
+}

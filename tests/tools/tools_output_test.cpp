@@ -1,0 +1,119 @@
+// All-or-nothing outputs: a batch renames its files into place only on commit(); a batch
+// abandoned by an exception leaves no file and no directory it created.
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "syncseg/csv.hpp"
+#include "syncseg/output.hpp"
+#include "syncseg/progress.hpp"
+
+using namespace syncseg::tools;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("syncseg_output_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+std::size_t files_in(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) n += e.is_regular_file() ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("commit moves every staged file into place and leaves no temporaries") {
+  const fs::path root = fresh_dir("commit");
+  const fs::path dir = root / "nested" / "out";
+  {
+    OutputBatch batch(dir);
+    {
+      CsvWriter a(batch.stage("a.csv"), {}, {"x"});
+      a.row(1.0);
+      a.close();
+    }
+    std::ofstream(batch.stage("b.txt")) << "b";
+    std::ofstream(batch.scratch("script.gp")) << "scratch";
+    CHECK_FALSE(fs::exists(dir / "a.csv"));  // not before commit
+    const auto written = batch.commit();
+    REQUIRE(written.size() == 2);
+    CHECK(written[0] == dir / "a.csv");
+  }
+  CHECK(fs::exists(dir / "a.csv"));
+  CHECK(fs::exists(dir / "b.txt"));
+  CHECK(files_in(dir) == 2);
+  fs::remove_all(root);
+}
+
+TEST_CASE("a run that fails before commit leaves nothing behind, not even the directories it made") {
+  const fs::path root = fresh_dir("fail");
+  const fs::path dir = root / "a" / "b";
+  try {
+    OutputBatch batch(dir);
+    CsvWriter csv(batch.stage("altitude.csv"), {{"seed", "1", ""}}, {"t", "z"});
+    csv.row(0.0, 0.25);
+    CHECK(fs::exists(dir));
+    throw std::runtime_error("the run failed");
+  } catch (const std::runtime_error&) {
+  }
+  CHECK_FALSE(fs::exists(root));
+}
+
+TEST_CASE("a failed run in an existing directory keeps what was there") {
+  const fs::path dir = fresh_dir("existing");
+  fs::create_directories(dir);
+  std::ofstream(dir / "altitude.csv") << "old";
+  {
+    OutputBatch batch(dir);
+    std::ofstream(batch.stage("altitude.csv")) << "new, half-written";
+    // destroyed without commit()
+  }
+  std::ifstream in(dir / "altitude.csv");
+  std::string content;
+  std::getline(in, content);
+  CHECK(content == "old");
+  CHECK(files_in(dir) == 1);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a progress line says how far, how long and how much longer") {
+  CHECK(format_progress("bounce fig1", 250, 1000, "bead-periods", 3.0) ==
+        "bounce fig1: 25.0% (250/1000 bead-periods), 3 s elapsed, ETA 9 s");
+  CHECK(format_progress("x", 0, 10, "steps", 0.5) == "x: 0.0% (0/10 steps), 500 ms elapsed, ETA ?");
+}
+
+TEST_CASE("a quiet progress prints nothing") {
+  std::FILE* sink = std::tmpfile();
+  {
+    Progress p("x", 10, "steps", ProgressOptions{.quiet = true, .delay_seconds = 0.0}, sink);
+    for (int i = 0; i <= 10; ++i) p.update(i);
+  }
+  CHECK(std::ftell(sink) == 0);
+  std::fclose(sink);
+}
+
+TEST_CASE("a plain (non-terminal) progress prints whole lines") {
+  std::FILE* sink = std::tmpfile();
+  {
+    Progress p("x", 10, "steps", ProgressOptions{.delay_seconds = 0.0, .plain_step = 0.5}, sink);
+    for (int i = 0; i <= 10; ++i) p.update(i);
+  }
+  std::rewind(sink);
+  char buffer[512] = {};
+  const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, sink);
+  const std::string text(buffer, n);
+  CHECK(text.find('\r') == std::string::npos);
+  CHECK(text.find("x: 100.0% (10/10 steps)") != std::string::npos);
+  CHECK(text.back() == '\n');
+  std::fclose(sink);
+}

@@ -1,0 +1,48 @@
+#pragma once
+// Figures through gnuplot (pngcairo): the altitude of beads against time with both
+// plates' contact heights, as in the paper's Fig. 1 (beads merging into one n = 1
+// trajectory) and Fig. 2 (the A and B orbits, out of phase). The script carries its
+// data inline, so a kept script redraws the figure on its own.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace syncseg::tools {
+
+struct AltitudeSeries {
+  std::size_t species = 0;
+  std::vector<std::pair<double, double>> points;  ///< (t, z)
+};
+
+struct AltitudePlot {
+  std::string title;
+  bool colour_by_species = false;  ///< false: a colour per bead (Fig. 1); true: per species (Fig. 2)
+  std::int64_t width = 1200, height = 700;
+  // The plates: bead-centre contact heights Γ sin ωt (bottom) and H + Γ sin ωt (top).
+  double amplitude = 0.1, omega = 0.0, room = 0.5;
+  double t_begin = 0.0, t_end = 1.0;
+  std::vector<std::string> species_names;
+  std::vector<AltitudeSeries> beads;
+};
+
+/// The gnuplot script; it writes to the gnuplot variable `outfile` if set (gnuplot -e),
+/// else to `default_output`.
+std::string altitude_plot_script(const AltitudePlot& plot, const std::string& default_output);
+
+/// A gnuplot single-quoted string: no escapes except '' for a quote; line breaks dropped.
+std::string gnuplot_string(std::string_view text);
+
+/// An executable named `program` on PATH, if any.
+std::optional<std::filesystem::path> find_on_path(const std::string& program);
+
+/// Run `gnuplot` on `script`, writing `output`; its messages go to `log`. Throws RunError
+/// (with gnuplot's first error line) when gnuplot fails or writes nothing.
+void run_gnuplot(const std::filesystem::path& gnuplot, const std::filesystem::path& script,
+                 const std::filesystem::path& output, const std::filesystem::path& log);
+
+}  // namespace syncseg::tools

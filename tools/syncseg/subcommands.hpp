@@ -1,0 +1,32 @@
+#pragma once
+// Every subcommand of `syncseg`, one file each, registered by main.cpp. A subcommand is
+// thin: parse its flags, validate (scene + flags), call a library, write the outputs.
+//
+// Each register_<name> adds a CLI11 subcommand whose callback does the work; errors
+// leave it as InputError (bad input, exit 2) or RunError (exit 1). The Invocation (the
+// command line, for output headers) must outlive the parse.
+
+#include <CLI/CLI.hpp>
+
+#include "syncseg/run_info.hpp"
+
+namespace syncseg::tools {
+
+/// `syncseg bounce [scene.toml] [flags]`: K beads in the dilute limit (Figs. 1 and 2).
+void register_bounce(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg window [scene.toml] [flags]`: PS windows in Gamma at three levels, per species.
+void register_window(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg orbit [scene.toml] [flags]`: every period-1 orbit at one Gamma.
+void register_orbit(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg windows-map [scene.toml] [flags]`: the windows over f, H or g; Fig. 7; closed-form accuracy.
+void register_windows_map(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg bench <what>`: the group of benchmarks (bench.cpp).
+void register_bench(CLI::App& app, const Invocation& invocation);
+/// `syncseg bench core`: first-contact solves/s and one-bead collisions/s with the error achieved.
+void register_bench_core(CLI::App& bench, const Invocation& invocation);
+
+}  // namespace syncseg::tools
