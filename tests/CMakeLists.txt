@@ -23,8 +23,9 @@ function(syncseg_add_test name)
   endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "~[long]"
                        PROPERTIES LABELS "${T_LABELS}")
+  # (One label only: a list would be split into separate properties on the way.)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "[long]"
-                       PROPERTIES LABELS "${T_LABELS};long")
+                       PROPERTIES LABELS long)
 endfunction()
 
 add_subdirectory(core)

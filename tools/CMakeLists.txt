@@ -43,7 +43,9 @@ add_library(syncseg_tools STATIC
   syncseg/ps_scene.cpp
   syncseg/window.cpp
   syncseg/orbit.cpp
-  syncseg/windows_map.cpp)
+  syncseg/windows_map.cpp
+  syncseg/fig3.cpp
+  syncseg/bench_ps.cpp)
 target_compile_features(syncseg_tools PUBLIC cxx_std_20)
 # Headers are included as "syncseg/<file>.hpp" (core's are "syncseg/core/<file>.hpp").
 target_include_directories(syncseg_tools

@@ -119,6 +119,46 @@ class Probe {
   int& evals_;
 };
 
+// Safeguarded Newton (rtsafe, Numerical Recipes §9.4) for f on [a, b], f(a) and f(b) of
+// opposite signs, starting at x0: a Newton step that would leave the bracket, or that is
+// not at least halving the step before last, becomes a bisection, so the bracket always
+// shrinks; near a simple root each step squares the error. fdf(x, f, df) evaluates f and
+// f'. Stops when narrow(a, b) or f = 0; returns the final bracket (a, b) in order, or
+// (x, x) at an exact zero.
+template <class FdF, class Narrow>
+std::pair<double, double> safeguarded_newton(FdF fdf, double a, double b, double fa, double x0, int max_iter,
+                                             Narrow narrow, double tiny_floor, int& evaluations) {
+  const bool a_positive = fa > 0.0;
+  double x = (x0 > a && x0 < b) ? x0 : 0.5 * (a + b);
+  double dx_old = b - a, dx = dx_old;
+  double f, df;
+  fdf(x, f, df);
+  ++evaluations;
+  for (int it = 0; it < max_iter; ++it) {
+    if (f == 0.0) return {x, x};
+    if ((f > 0.0) == a_positive) a = x;
+    else b = x;
+    if (narrow(a, b)) break;
+    const bool leaves = ((x - b) * df - f) * ((x - a) * df - f) > 0.0;
+    const bool slow = std::abs(2.0 * f) > std::abs(dx_old * df);
+    dx_old = dx;
+    if (df == 0.0 || leaves || slow) {
+      dx = 0.5 * (b - a);
+      x = a + dx;
+    } else {
+      dx = f / df;
+      x -= dx;
+      // Converged to rounding: step just across the root to close the bracket.
+      const double tiny = 0.5 * std::max(tiny_floor, kUlpFloor * std::abs(x));
+      if (std::abs(dx) < tiny) x += ((f > 0.0) == (df < 0.0)) ? tiny : -tiny;
+      if (!(x > a && x < b)) x = 0.5 * (a + b);
+    }
+    fdf(x, f, df);
+    ++evaluations;
+  }
+  return {a, b};
+}
+
 struct Bracket {
   double lo, hi;   // gap > 0 at lo (or lo == hi), gap <= 0 at hi
   bool exact;      // the contact is exactly at hi (a zero found, or a resting contact)
@@ -166,36 +206,63 @@ class PieceSearch {
   }
 
   // Refine a bracket on the gap of `plate` to the tolerance; returns (lo, hi) with
-  // gap(lo) > 0 >= gap(hi).
+  // gap(lo) > 0 >= gap(hi). Safeguarded Newton on (gap, rate) from one evaluation each:
+  // a step that leaves the bracket, or does not shrink it fast enough, is a bisection, so
+  // the bracket always shrinks; near a transversal root each step squares the error.
   Bracket refine(Plate plate, Bracket b) const {
-    if (b.exact || b.hi - b.lo <= tol_) return b;
-    const double flo = probe_.value(plate, b.lo);
-    const double fhi = probe_.value(plate, b.hi);
-    if (fhi == 0.0) return {b.hi, b.hi, true};
-    if (!(flo > 0.0 && fhi < 0.0)) return b;  // cannot happen; keep the safe end
-    auto f = [&](double s) { return probe_.value(plate, s); };
-    auto close = [this](double a, double c) { return narrow_enough(a, c); };
-    boost::uintmax_t iters = boost::uintmax_t(max_iter_);
-    const auto r = boost::math::tools::toms748_solve(f, b.lo, b.hi, flo, fhi, close, iters, QuietPolicy());
-    // Keep the orientation: gap > 0 at lo, gap <= 0 at hi.
-    const double fa = probe_.value(plate, r.first);
-    if (fa <= 0.0) return {r.first, r.first, true};
-    const double fb = probe_.value(plate, r.second);
-    if (fb <= 0.0) return {r.first, r.second, false};
-    return b;  // TOMS748 lost the bracket (not expected): fall back to the safe end
+    if (b.exact || narrow_enough(b.lo, b.hi)) return b;
+    const double sign = plate == Plate::Bottom ? 1.0 : -1.0;
+    auto eval = [&](double s, double& f, double& r) {
+      const Probe::Ends e = probe_.ends(s);
+      f = plate == Plate::Bottom ? e.bottom : e.top;
+      r = sign * e.bottom_rate;
+    };
+    const double lo = b.lo, hi = b.hi;
+    double f_lo, r_lo, f_hi, r_hi;
+    eval(lo, f_lo, r_lo);
+    eval(hi, f_hi, r_hi);
+    if (f_hi == 0.0) return {hi, hi, true};
+    if (!(f_lo > 0.0 && f_hi < 0.0)) return b;  // cannot happen; keep the safe end
+    // The start: the root of the gap's quadratic model at lo (its curvature is nearly
+    // constant over short flights, where a Newton start far away would only halve its
+    // distance per step); the secant point if the model has no root in the bracket.
+    double x = lo + f_lo * (hi - lo) / (f_lo - f_hi);
+    {
+      const double k = sign * probe_.gap().bottom_curvature(lo);
+      const double disc = r_lo * r_lo - 2.0 * k * f_lo;
+      const double den = disc >= 0.0 ? -r_lo + std::sqrt(disc) : 0.0;
+      if (den > 0.0) {
+        const double guess = lo + 2.0 * f_lo / den;
+        if (guess > lo && guess < hi) x = guess;
+      }
+    }
+    int evals = 0;
+    const auto r = safeguarded_newton(
+        [&](double t, double& f, double& df) { eval(t, f, df); }, lo, hi, f_lo, x, max_iter_,
+        [this](double u, double v) { return narrow_enough(u, v); }, tol_, evals);
+    if (r.first == r.second) return {r.first, r.first, true};
+    return {r.first, r.second, false};
   }
 
  private:
-  // Root of the gap rate in (p, q), where it changes sign.
+  // Root of the gap rate in (p, q), where it changes sign; Newton on the rate with its
+  // closed-form derivative, the curvature.
   double rate_root(Plate plate, double p, double q) const {
-    auto f = [&](double s) { return probe_.rate(plate, s); };
-    const double fp = f(p), fq = f(q);
+    const double sign = plate == Plate::Bottom ? 1.0 : -1.0;
+    auto fdf = [&](double s, double& f, double& df) {
+      f = probe_.rate(plate, s);
+      df = sign * probe_.gap().bottom_curvature(s);
+    };
+    double fp, dp, fq, dq;
+    fdf(p, fp, dp);
+    fdf(q, fq, dq);
     if (fp == 0.0) return p;
     if (fq == 0.0) return q;
     if ((fp < 0.0) == (fq < 0.0)) return std::abs(fp) < std::abs(fq) ? p : q;
-    auto close = [this](double a, double c) { return narrow_enough(a, c); };
-    boost::uintmax_t iters = boost::uintmax_t(max_iter_);
-    const auto r = boost::math::tools::toms748_solve(f, p, q, fp, fq, close, iters, QuietPolicy());
+    int evals = 0;
+    const double x0 = dp != 0.0 ? p - fp / dp : 0.5 * (p + q);
+    const auto r = safeguarded_newton(fdf, p, q, fp, x0, max_iter_,
+                                      [this](double u, double v) { return narrow_enough(u, v); }, tol_, evals);
     return 0.5 * (r.first + r.second);
   }
 

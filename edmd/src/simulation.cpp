@@ -27,9 +27,25 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kRidingHorizonPeriods = 0.125;
 // Conservative steps per riding-pair prediction before a Recheck takes over.
 constexpr int kRidingMaxSteps = 64;
+// Nudges (doubling from one ulp of the period) that make a lift-off instant one where the
+// plate really lets go, as in core's engine.
+constexpr int kMaxLiftoffNudges = 64;
 // A plate impact sequence whose remaining duration is below this many periods is summed
 // into riding (core's chattering criterion).
 constexpr double kAccumulationWindow = 1e-7;
+
+// A touching pair collides at once only if it approaches faster than this fraction of the
+// sum of the two beads' speeds (|vx| + |vy| + |vz| each). A collision leaves its pair with
+// a normal speed that is exact but for the rounding of the new velocities (a few ulps of
+// them, ~1e-15 of the speeds); a genuine approach of touching beads (three at once) is
+// O(1) of them. Ignoring an approach below the slop lets an overlap grow at most at that
+// speed until either bead's next event: ~1e-12 x 100 x T, far below any tolerance.
+constexpr double kTouchSlop = 1e-12;
+// A touching riding pair that does not approach is looked at again a little later, when
+// it may have come back into contact by at most this much (diameters): 10x below
+// check_invariants()' default tolerance. (The later, the fewer events a bead pushed along
+// by a riding one costs: each look may find it pressed back and collide it.)
+constexpr double kProbeOverlap = 1e-10;
 
 // Beads are re-sorted into cell order every this many rebases (periods of the bilayer,
 // time units of the cube): they move a few cells in that time.
@@ -256,13 +272,15 @@ Simulation::BeadView Simulation::bead(std::uint32_t i) const {
   return v;
 }
 
-double Simulation::riding_pair_time(const Bead& a, std::uint32_t i, std::uint32_t j) const {
+double Simulation::riding_pair_time(const Bead& a, std::uint32_t i, std::uint32_t j, double& again) const {
   // A riding bead moves with its plate: the separation is not straight. Step with the
   // guaranteed lower bound f(s+δ) >= f + f'δ - Mδ²/2 of f = |Δr|² - 1, M bounding |f''|
   // over the horizon, so no contact is stepped over; refine a sign change with TOMS748.
-  // Past the horizon (or the step budget) the caller's Recheck predicts again.
+  // Returns the contact time, or kNever with `again` set to the time at which the caller's
+  // Recheck must look again (the horizon, or where the step budget ran out).
   const double t0 = a.t;
   const double horizon = kRidingHorizonPeriods * params_.period();
+  again = t0 + horizon;
   auto state = [&](std::uint32_t k, double t, double* r, double* v) {
     Bead q = k == i ? a : beads_[k];
     advance_copy(k, q, t);
@@ -284,12 +302,31 @@ double Simulation::riding_pair_time(const Bead& a, std::uint32_t i, std::uint32_
   const double accel = gravity_ + plates_.amplitude * omega_ * omega_;  // bound on |a| of each bead
   double f, rate, dist, speed;
   eval(0.0, f, rate, dist, speed);
-  if (f <= 0.0) return rate < 0.0 ? t0 : kNever;
   const double da = 2.0 * accel;
   const double v_max = speed + da * horizon;
   const double r_max = dist + v_max * horizon;
   const double M = 2.0 * (v_max * v_max + r_max * da);
   double s = 0.0;
+  if (f <= 0.0) {  // touching: collide now only if approaching beyond rounding (kTouchSlop)
+    double ri[3], vi[3], rj[3], vj[3];
+    state(i, t0, ri, vi);
+    state(j, t0, rj, vj);
+    const double slop = kTouchSlop * (std::abs(vi[0]) + std::abs(vi[1]) + std::abs(vi[2]) + std::abs(vj[0]) +
+                                      std::abs(vj[1]) + std::abs(vj[2]));
+    if (rate < -2.0 * slop) return t0;  // rate = 2 dr·dv
+    // Touching but not approaching (a bead that collided, then began to ride). The motion
+    // is curved, so the pair can come back while still in reach: look again where the
+    // bound f(δ) >= f(0) + rate δ - Mδ²/2 peaks, or later, at the δ where Mδ²/4 (the
+    // deepest overlap a contact before then can reach) is kProbeOverlap.
+    s = std::max(std::max(rate, 0.0) / M, std::sqrt(4.0 * kProbeOverlap / M));
+    if (s >= horizon) return kNever;
+    eval(s, f, rate, dist, speed);
+    if (f <= 0.0) {
+      if (rate < 0.0) return t0 + s;  // pressed back together: collide there
+      again = t0 + s;                 // still touching, undecided: look again from there
+      return kNever;
+    }
+  }
   for (int step = 0; step < kRidingMaxSteps; ++step) {
     const double delta = (rate + std::sqrt(std::max(0.0, rate * rate + 2.0 * M * f))) / M;
     const double s_next = s + std::max(delta, 1e-15 * params_.period());
@@ -312,7 +349,8 @@ double Simulation::riding_pair_time(const Bead& a, std::uint32_t i, std::uint32_
     f = fn;
     rate = rn;
   }
-  return t0 + s;  // nothing before s: predict again there (the Recheck)
+  again = t0 + s;  // nothing before s: the Recheck predicts again there
+  return kNever;
 }
 
 void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) const {
@@ -322,6 +360,7 @@ void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) co
   const double L = box_, gravity = gravity_, t0 = a.t;
   double best = p.pair;
   std::uint32_t partner = p.partner;
+  const double speed_a = std::abs(a.vx) + std::abs(a.vy) + std::abs(a.vz);
   for (std::int32_t jj = g.head[c]; jj >= 0; jj = g.next[jj]) {
     const std::uint32_t j = std::uint32_t(jj);
     if (j == i) continue;
@@ -334,13 +373,15 @@ void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) co
       const double dy = minimum_image(b.y + b.vy * dt - a.y, L);
       const double bz = b.z + (b.vz - 0.5 * gravity * dt) * dt;
       const double dz = cube ? minimum_image(bz - a.z, L) : bz - a.z;
-      t = t0 + pair_collision_time(dx, dy, dz, b.vx - a.vx, b.vy - a.vy, b.vz - gravity * dt - a.vz);
+      const double bvz = b.vz - gravity * dt;
+      const double slop = kTouchSlop * (speed_a + std::abs(b.vx) + std::abs(b.vy) + std::abs(bvz));
+      t = t0 + pair_collision_time(dx, dy, dz, b.vx - a.vx, b.vy - a.vy, bvz - a.vz, slop);
     } else {
-      t = riding_pair_time(a, i, j);
-      const double recheck = t0 + kRidingHorizonPeriods * params_.period();
-      if (t == kNever || t >= recheck) {  // nothing within the horizon: look again at its end
-        if (recheck < best) {
-          best = recheck;
+      double again = kNever;
+      t = riding_pair_time(a, i, j, again);
+      if (t == kNever) {  // nothing before `again`: look again then
+        if (again < best) {
+          best = again;
           partner = kNoPartner;
         }
         continue;
@@ -406,10 +447,13 @@ void Simulation::predict_wall(std::uint32_t i, const Bead& b, Pending& p) const 
   const core::Plate plate = motion_[i] == Motion::RidingBottom ? core::Plate::Bottom : core::Plate::Top;
   double ahead = 0.0;
   if (!core::liftoff_advance(plates_, gravity_, plate, phase_at(b.t), ahead)) return;  // rides for ever
-  const double period = params_.period();
-  p.wall = core::nudge_to_release(
-      plates_, gravity_, plate, b.t + ahead / omega_, [this](double t) { return phase_at(t); },
-      [period](double t, double periods) { return t + periods * period; });
+  double t = b.t + ahead / omega_;
+  double nudge = std::numeric_limits<double>::epsilon() * params_.period();
+  for (int k = 0; k < kMaxLiftoffNudges && core::separating_acceleration(plates_, gravity_, plate, phase_at(t)) < 0.0; ++k) {
+    t += nudge;
+    nudge *= 2.0;
+  }
+  p.wall = t;
   p.wall_type = EventType::LiftOff;
 }
 
@@ -501,9 +545,9 @@ void Simulation::impact_plate(std::uint32_t i, core::Plate plate) {
     eps = 1.0;
     ++counters_.tc_plate;
   }
-  const core::PlateRebound rebound = core::plate_rebound(plate, v_before, u, eps);
-  const double approach = rebound.approach;
-  b.vz = rebound.v_after;
+  const double approach = std::max(0.0, plate == core::Plate::Bottom ? u - v_before : v_before - u);
+  const double leave = eps * approach;
+  b.vz = plate == core::Plate::Bottom ? u + leave : u - leave;
   // Riding: an accumulating sequence (core's criterion), or one whose next flight would be
   // shorter than tc, where TC would keep the micro-bounces elastic and endless.
   bool ride = false;

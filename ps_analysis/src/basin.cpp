@@ -146,6 +146,7 @@ std::string AttractorWindow::report() const {
   std::ostringstream out;
   out.precision(6);
   if (intervals.empty()) out << "  unique attractor: none found\n";
+  out << "  (probed every " << probe_step << " in Gamma: holes narrower than that may be missed)\n";
   for (const auto& iv : intervals)
     out << "  unique attractor: " << iv.low << " < Gamma < " << iv.high << " (+-" << iv.resolution
         << "); below: " << iv.low_reason << "; above: " << iv.high_reason << "\n";
@@ -154,11 +155,12 @@ std::string AttractorWindow::report() const {
 }
 
 AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowReport& windows,
-                                        const BasinOptions& basin, int coarse, double resolution) {
+                                        const BasinOptions& basin, double probe_step, double resolution) {
   basin.validate();
-  if (coarse < 2) throw core::ParameterError("basin.coarse", coarse, ">= 2");
-  core::require_positive("basin.resolution", resolution);
+  core::require_positive("attractor.probe_step", probe_step);
+  core::require_positive("attractor.resolution", resolution);
   AttractorWindow out;
+  out.probe_step = probe_step;
 
   // The basin check at Γ: the unique stable admissible orbit there is the primary one.
   auto check = [&](double gamma, std::string& why) {
@@ -175,35 +177,38 @@ AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowR
     if (r.unique()) return true;
     why.clear();
     for (const auto& [a, n] : r.counts)
-      if (a != Attractor::Primary) why += std::string(why.empty() ? "" : ", ") + to_string(a) + " (" + std::to_string(n) + "/" + std::to_string(r.samples) + ")";
+      if (a != Attractor::Primary)
+        why += std::string(why.empty() ? "" : ", ") + to_string(a) + " (" + std::to_string(n) + "/" +
+               std::to_string(r.samples) + ")";
     return false;
+  };
+  auto bisect = [&](double good, double bad, std::string& reason) {
+    while (std::abs(bad - good) > resolution) {
+      const double mid = 0.5 * (good + bad);
+      std::string r;
+      if (check(mid, r)) good = mid;
+      else {
+        bad = mid;
+        reason = r;
+      }
+    }
+    return 0.5 * (good + bad);
   };
 
   for (const auto& u : windows.unique) {
-    // Probe strictly inside the interval (its ends are where level 2 itself fails).
+    // Probes strictly inside the interval (its ends are where level 2 itself fails).
+    const int n = std::max(2, int(std::ceil((u.high.gamma - u.low.gamma) / probe_step)));
     std::vector<double> g;
     std::vector<bool> pass;
     std::vector<std::string> why;
-    for (int k = 0; k < coarse; ++k) {
-      const double x = u.low.gamma + (u.high.gamma - u.low.gamma) * (k + 0.5) / coarse;
+    for (int k = 0; k < n; ++k) {
+      const double x = u.low.gamma + (u.high.gamma - u.low.gamma) * (k + 0.5) / n;
       std::string reason;
       g.push_back(x);
       pass.push_back(check(x, reason));
       why.push_back(reason);
     }
-    auto bisect = [&](double good, double bad, std::string& reason) {
-      while (std::abs(bad - good) > resolution) {
-        const double mid = 0.5 * (good + bad);
-        std::string r;
-        if (check(mid, r)) good = mid;
-        else {
-          bad = mid;
-          reason = r;
-        }
-      }
-      return 0.5 * (good + bad);
-    };
-    for (int k = 0; k < coarse; ++k) {
+    for (int k = 0; k < n; ++k) {
       if (!pass[k] || (k > 0 && pass[k - 1])) continue;
       AttractorInterval iv;
       iv.resolution = resolution;
@@ -215,8 +220,8 @@ AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowR
         iv.low = bisect(g[k], g[k - 1], iv.low_reason);
       }
       int m = k;
-      while (m + 1 < coarse && pass[m + 1]) ++m;
-      if (m + 1 == coarse) {
+      while (m + 1 < n && pass[m + 1]) ++m;
+      if (m + 1 == n) {
         iv.high_reason = "level-2 boundary: " + std::string(to_string(u.high.kind));
         iv.high = bisect(g[m], u.high.gamma, iv.high_reason);
       } else {

@@ -228,6 +228,16 @@ void polish(const OrbitParams& params, OrbitInfo& info) {
   const double V = gsl_vector_get(s->x, 0), phi1 = gsl_vector_get(s->x, 1), T1 = gsl_vector_get(s->x, 2);
   info.polish_residual = scaled_residual(params, info.orbit.gamma, orbit_residuals(params, info.orbit.gamma, V, phi1, T1));
   info.polish_shift = std::max(std::abs(phi1 - info.orbit.phi1), std::abs(T1 - info.orbit.T1) * params.omega());
+  // Keep the better of the two routes (the 1D root is exact in T1 up to the family's own
+  // rounding, which grows near its pole at T1 = T/2).
+  if (info.polish_residual < info.residual && std::isfinite(phi1) && T1 > 0.0 && T1 < params.period()) {
+    const double polish_residual = info.polish_residual, polish_shift = info.polish_shift;
+    const bool line = info.symmetric_line;
+    info = analyse_orbit(params, complete_orbit(params, info.orbit.gamma, phi1, T1));
+    info.polish_residual = polish_residual;
+    info.polish_shift = polish_shift;
+    info.symmetric_line = line;
+  }
 }
 
 }  // namespace

@@ -170,6 +170,8 @@ class Scanner {
     end.orbit = at.regular ? at.orbit : in.orbit;
     end.multipliers = at.regular ? at.multipliers : in.multipliers;
     end.error = (a.regular && b.regular) ? std::abs(b.orbit.gamma - a.orbit.gamma) : std::abs(end.gamma - in.orbit.gamma);
+    // Never below the rounding of Γ itself (at a fold Γ is flat across the bracket).
+    end.error = std::max(end.error, 4.0 * std::numeric_limits<double>::epsilon() * end.gamma);
     end.kind = which < 0 ? curve.irregular_kind : kind_of(which);
     if (end.kind == BoundaryKind::Fold) {
       const double h = kTurningProbe * (curve.hi - curve.lo);

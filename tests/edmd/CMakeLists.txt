@@ -7,3 +7,5 @@ syncseg_add_test(edmd_regression_liftoff_rebase_test SOURCES regression_liftoff_
 syncseg_add_test(edmd_params_test SOURCES params_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_kernels_test SOURCES kernels_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_scheduler_test SOURCES scheduler_test.cpp LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_regression_touching_pairs_test SOURCES regression_touching_pairs_test.cpp
+                 LIBS syncseg::edmd LABELS edmd regression)

@@ -270,8 +270,8 @@ TEST_CASE("BasinOptions::validate and unique_attractor_window reject bad options
   }
   CHECK(key_of([&] { BasinOptions{}.validate(); }) == "(no throw)");
   const WindowReport empty;  // no unique interval: nothing to check
-  CHECK(key_of([&] { unique_attractor_window(p, empty, {}, 1); }) == "basin.coarse");
-  CHECK(key_of([&] { unique_attractor_window(p, empty, {}, 8, 0.0); }) == "basin.resolution");
+  CHECK(key_of([&] { unique_attractor_window(p, empty, {}, 0.0); }) == "attractor.probe_step");
+  CHECK(key_of([&] { unique_attractor_window(p, empty, {}, 2e-3, 0.0); }) == "attractor.resolution");
   const AttractorWindow none = unique_attractor_window(p, empty);
   CHECK(none.intervals.empty());
   CHECK(none.basin_checks == 0);

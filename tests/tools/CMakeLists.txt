@@ -7,11 +7,16 @@ syncseg_add_test(tools_scene_test SOURCES tools_scene_test.cpp LIBS syncseg_tool
 syncseg_add_test(tools_csv_test SOURCES tools_csv_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_output_test SOURCES tools_output_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_ensemble_test SOURCES tools_ensemble_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_json_test SOURCES tools_json_test.cpp LIBS syncseg_tools)
 
 # The end-to-end test runs the built program; its path comes through a generated header
 # (not a -D flag, which would not match the precompiled Catch2 header's flags).
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/syncseg_program.hpp
-     CONTENT "#pragma once\n#define SYNCSEG_PROGRAM \"$<TARGET_FILE:syncseg>\"\n")
+     CONTENT "#pragma once\n#define SYNCSEG_PROGRAM \"$<TARGET_FILE:syncseg>\"\n#define SYNCSEG_SOURCE_DIR \"${PROJECT_SOURCE_DIR}\"\n")
 syncseg_add_test(tools_cli_test SOURCES tools_cli_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_cli_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_cli_test syncseg)
+# The ps_analysis subcommands end to end (window, orbit, windows-map, fig3, bench ps).
+syncseg_add_test(tools_ps_cli_test SOURCES tools_ps_cli_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_ps_cli_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_ps_cli_test syncseg)

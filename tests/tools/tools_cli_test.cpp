@@ -4,65 +4,21 @@
 
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
-#include "syncseg_program.hpp"
+#include "cli_workspace.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
+using syncseg_test::read_all;
+using syncseg_test::Result;
+using syncseg_test::Workspace;
 
 namespace {
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-// A private directory per test case (ctest runs them as separate, possibly parallel, processes).
-class Workspace {
- public:
-  explicit Workspace(const std::string& name)
-      : dir_(fs::temp_directory_path() / ("syncseg_cli_test_" + std::to_string(::getpid()) + "_" + name)) {
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~Workspace() { fs::remove_all(dir_); }
-  const fs::path& dir() const { return dir_; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  // Runs `syncseg <args>` in the workspace; `env` is prepended (e.g. "PATH=/x:$PATH").
-  Result run(const std::string& args, const std::string& env = "") const {
-    const std::string command = "cd '" + dir_.string() + "' && " + env + (env.empty() ? "" : " ") + "'" +
-                                SYNCSEG_PROGRAM + "' " + args + " > stdout.txt 2> stderr.txt";
-    const int raw = std::system(command.c_str());
-    Result r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = read_all(dir_ / "stdout.txt");
-    r.err = read_all(dir_ / "stderr.txt");
-    return r;
-  }
-
- private:
-  fs::path dir_;
-};
 
 const char* kTinyScene = R"(name = "tiny"
 [species.A]
@@ -173,13 +129,19 @@ TEST_CASE("a run the engine cannot finish exits 1 and leaves no files") {
 
 TEST_CASE("every subcommand has --help") {
   const Workspace ws("help");
-  for (const char* cmd : {"--help", "bounce --help", "bench --help", "bench core --help"}) {
+  for (const char* cmd : {"--help", "bounce --help", "bench --help", "bench core --help", "window --help",
+                          "orbit --help", "windows-map --help", "fig3 --help", "bench ps --help"}) {
     const Result r = ws.run(cmd);
     INFO(cmd);
     CHECK(r.status == 0);
     CHECK_THAT(r.out, Contains("Usage:"));
   }
-  CHECK(ws.run("bounce --scene-keys").status == 0);
+  for (const char* cmd : {"bounce", "window", "orbit", "windows-map", "fig3"}) {
+    const Result keys = ws.run(std::string(cmd) + " --scene-keys");
+    INFO(cmd);
+    CHECK(keys.status == 0);
+    CHECK_THAT(keys.out, StartsWith("Scene keys (TOML)."));
+  }
 }
 
 TEST_CASE("bench core runs in a tiny configuration and writes its CSV") {

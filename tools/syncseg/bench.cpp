@@ -1,4 +1,4 @@
-// `syncseg bench`: the group of benchmarks; each lives in its own file (bench_core.cpp, ...).
+// `syncseg bench`: the group of benchmarks; each lives in its own file (bench_core.cpp, bench_ps.cpp).
 
 #include "syncseg/subcommands.hpp"
 
@@ -8,6 +8,7 @@ void register_bench(CLI::App& app, const Invocation& invocation) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks: speed together with the accuracy achieved.");
   bench->require_subcommand(1);
   register_bench_core(*bench, invocation);
+  register_bench_ps(*bench, invocation);
 }
 
 }  // namespace syncseg::tools

@@ -34,7 +34,7 @@ const std::map<std::string, std::string>& attractor_keys() {
       {"basin.record_periods", "attractor.record_periods"},
       {"basin.max_period", "attractor.max_period"},
       {"basin.match_tolerance", "attractor.match_tolerance"},
-      {"basin.coarse", "attractor.coarse"},
+      {"basin.probe_step", "attractor.probe_step"},
       {"basin.resolution", "attractor.resolution"},
   };
   return keys;
@@ -117,8 +117,9 @@ TableSpec ps_attractor_table(bool enabled_by_default) {
           integer_key("phase_samples", 8, Range::between(1, 1000), "", "basin sample columns in phi (ps default 16)"),
           number_key("velocity_span", b.velocity_span, Range::greater_than(0), "",
                      "V in [-span max(Gamma omega, sqrt(g H)), 0)", true),
-          integer_key("coarse", 8, Range::between(2, 1000), "", "evenly spaced Gamma probes per unique interval"),
-          number_key("resolution", 1e-3, Range::greater_than(0), "bead diameters",
+          number_key("probe_step", 2.5e-3, Range::greater_than(0), "bead diameters",
+                     "Gamma spacing of the basin-check probes in each unique interval (holes narrower may be missed)"),
+          number_key("resolution", 5e-4, Range::greater_than(0), "bead diameters",
                      "bisection resolution on each attractor-level end (absolute, in Gamma)"),
           integer_key("min_transient_periods", b.min_transient_periods, Range::between(1, 1e7), "periods",
                       "shortest transient before classifying"),
@@ -205,7 +206,7 @@ AttractorRequest read_attractor_request(const SceneDocument& doc) {
   b.max_period = int(doc.integer("attractor.max_period"));
   b.match_tolerance = doc.number("attractor.match_tolerance");
   b.seed = std::uint64_t(doc.integer("attractor.seed"));
-  a.coarse = int(doc.integer("attractor.coarse"));
+  a.probe_step = doc.number("attractor.probe_step");
   a.resolution = doc.number("attractor.resolution");
   doc.validate_with([&] { b.validate(); }, attractor_keys());
   return a;

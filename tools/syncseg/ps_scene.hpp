@@ -34,7 +34,7 @@ TableSpec ps_gap_table();
 TableSpec ps_species_table(std::vector<std::string> default_entries);
 /// [window]: ps::WindowOptions (the searched Γ range and the scan's resolution).
 TableSpec ps_window_table();
-/// [attractor]: the unique-attractor level (ps::BasinOptions, coarse probes, resolution).
+/// [attractor]: the unique-attractor level (ps::BasinOptions, probe step, resolution).
 TableSpec ps_attractor_table(bool enabled_by_default);
 /// [output]: dir (and csv, a switch, when `csv_switch`).
 TableSpec ps_output_table(bool csv_switch);
@@ -58,7 +58,7 @@ ps::WindowOptions read_window_options(const SceneDocument& doc);
 struct AttractorRequest {
   bool enabled = true;
   ps::BasinOptions basin;
-  int coarse = 8;
+  double probe_step = 2.5e-3;
   double resolution = 1e-3;
   int samples() const noexcept { return basin.velocity_samples * basin.phase_samples; }
 };

@@ -121,7 +121,7 @@ void format_table(const TableSpec& table, const std::string& prefix, std::string
   for (const auto& k : table.keys) {
     const std::string path = prefix.empty() ? k.name : prefix + "." + k.name;
     std::string kind = describe(k.kind);
-    kind = kind.substr(kind.find(' ') + 1);
+    kind = k.kind == ValueKind::NumberList ? "list" : kind.substr(kind.find(' ') + 1);
     out += fmt::format("  {:<40} {:<8} default {:<12} allowed {}{}{}  {}\n", path, kind, format_value(k.fallback),
                        k.range.describe(), k.checked_by_core ? " (core)" : "",
                        k.unit.empty() ? "" : "  [" + k.unit + "]", k.help);

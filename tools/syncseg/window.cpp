@@ -66,15 +66,24 @@ struct SpeciesResult {
   ps::ClosedFormWindow closed;
   double window_seconds = 0.0, attractor_seconds = 0.0;
 
-  // exact/closed - 1 at the three ends that have a closed form (NaN when there is no such end).
+  // exact/closed - 1 at the three ends that have a closed form; NaN when there is no such
+  // end, or when it is of another kind (e.g. the end of the searched range).
   double rel_gamma_min() const {
-    return windows.stable ? windows.stable->low.gamma / closed.gamma_min - 1.0 : kNaN;
+    return windows.stable && windows.stable->low.kind == ps::BoundaryKind::Fold
+               ? windows.stable->low.gamma / closed.gamma_min - 1.0
+               : kNaN;
   }
   double rel_gamma_max_unique() const {
-    return windows.unique.empty() ? kNaN : windows.unique.back().high.gamma / closed.gamma_max - 1.0;
+    if (windows.unique.empty()) return kNaN;
+    const auto& high = windows.unique.back().high;
+    return high.kind == ps::BoundaryKind::OtherBranchFold || high.kind == ps::BoundaryKind::Pitchfork
+               ? high.gamma / closed.gamma_max - 1.0
+               : kNaN;
   }
   double rel_gamma_max_stable() const {
-    return windows.stable ? windows.stable->high.gamma / closed.gamma_max - 1.0 : kNaN;
+    return windows.stable && windows.stable->high.kind != ps::BoundaryKind::RangeEnd
+               ? windows.stable->high.gamma / closed.gamma_max - 1.0
+               : kNaN;
   }
   // The largest error bound at the ends of the reported windows.
   double window_error() const {
@@ -333,7 +342,7 @@ void run_window(const WindowFlags& flags, const Invocation& invocation) {
     if (run.attractor.enabled) {
       if (!r.windows.unique.empty()) {
         const auto t1 = Clock::now();
-        r.attractor = ps::unique_attractor_window(r.params, r.windows, run.attractor.basin, run.attractor.coarse,
+        r.attractor = ps::unique_attractor_window(r.params, r.windows, run.attractor.basin, run.attractor.probe_step,
                                                   run.attractor.resolution);
         r.attractor_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
       } else {

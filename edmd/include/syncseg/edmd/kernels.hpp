@@ -12,12 +12,16 @@ constexpr double kNever = std::numeric_limits<double>::infinity();
 /// Time until two unit-diameter spheres touch, from their separation dr (second minus
 /// first) and relative velocity dv at a common instant. Both beads fall under the same
 /// gravity, so their relative motion is straight. Returns kNever when they do not meet,
-/// and 0 when they already touch or overlap while approaching: beads never tunnel.
-inline double pair_collision_time(double dx, double dy, double dz, double dvx, double dvy, double dvz) noexcept {
+/// and 0 when they already touch or overlap while approaching (dr·dv < -slop): beads
+/// never tunnel. `slop` (a speed) is the rounding of dr·dv a collision leaves behind: a
+/// pair that just collided with ε = 0 (or elastically, with no normal speed) touches
+/// with a normal speed that is zero but for rounding, and must not collide again at once.
+inline double pair_collision_time(double dx, double dy, double dz, double dvx, double dvy, double dvz,
+                                  double slop = 0.0) noexcept {
   const double b = dx * dvx + dy * dvy + dz * dvz;
   if (b >= 0.0) return kNever;  // receding (or at rest relative to each other)
   const double c = dx * dx + dy * dy + dz * dz - 1.0;
-  if (c <= 0.0) return 0.0;
+  if (c <= 0.0) return b < -slop ? 0.0 : kNever;
   const double v2 = dvx * dvx + dvy * dvy + dvz * dvz;
   const double disc = b * b - v2 * c;
   if (disc < 0.0) return kNever;

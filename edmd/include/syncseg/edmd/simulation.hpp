@@ -196,7 +196,7 @@ class Simulation {
   void scan_cell(std::uint32_t i, const Bead& self, int cell, Pending& p) const;
   void predict_cell(std::uint32_t i, const Bead& self, Pending& p) const;
   void predict_wall(std::uint32_t i, const Bead& self, Pending& p) const;
-  double riding_pair_time(const Bead& self, std::uint32_t i, std::uint32_t j) const;
+  double riding_pair_time(const Bead& self, std::uint32_t i, std::uint32_t j, double& again) const;
   void predict_all_of(std::uint32_t i);  // all three kinds, then schedule
   void schedule(std::uint32_t i) noexcept;
   void predict_everything();

@@ -62,14 +62,17 @@ struct AttractorInterval {
 struct AttractorWindow {
   std::vector<AttractorInterval> intervals;
   int basin_checks = 0;
+  double probe_step = 0.0;  ///< holes narrower than this may be missed
   std::string report() const;
 };
 
-/// Level 3: within each unique-period-1 interval, where the basin check passes. Each
-/// interval is probed on `coarse` evenly spaced Γ, then every pass/fail change is
-/// bisected to `resolution` (absolute, in Γ).
+/// Level 3: within each unique-period-1 interval, where the basin check passes. The
+/// interval is probed every `probe_step` in Γ (the attractor set can have holes: riding or
+/// longer-period attractors appear in narrow Γ ranges, so the probe must be fine), then every
+/// pass/fail change is bisected to `resolution` (absolute, in Γ). Holes narrower than the
+/// probe step can be missed; the report says so.
 AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowReport& windows,
-                                        const BasinOptions& basin = {}, int coarse = 8,
-                                        double resolution = 1e-3);
+                                        const BasinOptions& basin = {}, double probe_step = 2e-3,
+                                        double resolution = 2.5e-4);
 
 }  // namespace syncseg::ps
