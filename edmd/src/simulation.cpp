@@ -827,6 +827,7 @@ void Simulation::load(std::istream& in) {
   get(in, n);
   if (n != beads_.size())
     throw std::runtime_error("checkpoint: " + std::to_string(n) + " beads, the scene has " + std::to_string(beads_.size()));
+  const std::size_t cells = grid_->head.size();
   get(in, epoch_);
   get(in, now_);
   get(in, counters_);
@@ -841,7 +842,23 @@ void Simulation::load(std::istream& in) {
   get_vec(in, grid_->next);
   get_vec(in, grid_->prev);
   get_vec(in, pending_);
-  if (pending_.size() != n) throw std::runtime_error("checkpoint: corrupt event table");
+  // Every array must match the scene (or the run would read past their ends).
+  const Grid& g = *grid_;
+  if (beads_.size() != n || counter_.size() != n || id_.size() != n || species_.size() != n ||
+      motion_.size() != n || g.coord.size() != 3 * n || g.head.size() != cells || g.next.size() != n ||
+      g.prev.size() != n || pending_.size() != n)
+    throw std::runtime_error("checkpoint: corrupt (its arrays do not match the scene's " + std::to_string(n) +
+                             " beads and " + std::to_string(cells) + " cells)");
+  auto link_ok = [n](std::int32_t k) { return k >= -1 && k < std::int64_t(n); };
+  for (std::size_t i = 0; i < n; ++i) {
+    bool ok = species_[i] < n_species_ && std::uint8_t(motion_[i]) <= std::uint8_t(Motion::RidingTop) &&
+              link_ok(g.next[i]) && link_ok(g.prev[i]) &&
+              (pending_[i].partner == kNoPartner || pending_[i].partner < n);
+    for (int a = 0; a < 3; ++a) ok = ok && g.coord[3 * i + a] >= 0 && g.coord[3 * i + a] < (a < g.dims ? g.n : 1);
+    if (!ok) throw std::runtime_error("checkpoint: corrupt (bead " + std::to_string(i) + " does not fit the scene)");
+  }
+  for (const std::int32_t k : g.head)
+    if (!link_ok(k)) throw std::runtime_error("checkpoint: corrupt cell lists");
   std::uint64_t len = 0;
   get(in, len);
   if (len > 1 << 20) throw std::runtime_error("checkpoint: corrupt generator state");

@@ -48,6 +48,18 @@ TEST_CASE("kernels: touching or overlapping and approaching collide at once", "[
   CHECK(pair_collision_time(0, 0.99, 0, 0.1, -1, 0) == 0.0);
 }
 
+TEST_CASE("kernels: a touching pair approaching within the slop is left alone", "[kernels]") {
+  // Just after an ε = 0 collision: touching, normal speed zero but for rounding.
+  const double slop = 1e-12 * 60.0;
+  CHECK(pair_collision_time(1.0, 0, 0, -1e-14, 5.0, 0, slop) == kNever);
+  CHECK(pair_collision_time(0.999999999, 0, 0, -1e-14, 5.0, 0, slop) == kNever);
+  // A genuine approach still collides at once, whatever the slop...
+  CHECK(pair_collision_time(1.0, 0, 0, -1e-3, 5.0, 0, slop) == 0.0);
+  // ...and a separated pair is not affected by it at all.
+  CHECK(pair_collision_time(3, 0, 0, -2, 0, 0, slop) == 1.0);
+  CHECK(pair_collision_time(1.0, 0, 0, -1e-14, 5.0, 0) == 0.0);  // no slop: as before
+}
+
 TEST_CASE("kernels: nearly touching fast pairs: the root adds no cancellation", "[kernels]") {
   // c = |dr|² - 1 tiny and speeds large. The time is c/(2|b|) to first order; its only
   // error is the rounding of c itself (ulp(1)/c relative), none from the root.

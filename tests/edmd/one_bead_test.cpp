@@ -31,9 +31,10 @@ namespace {
 constexpr double kTimeTolPeriods = 1e-10;
 // Phases are reduced (edmd: ωt on the rebased clock; core: 2π·fraction): both good to a
 // few ulps of 2π, plus the contact brackets; 1e-11 rad is ~4000 brackets of 4e-16 T.
+// (Measured: up to 2e-12 rad, at a near-grazing impact of one transient.)
 constexpr double kPhaseTol = 1e-11;
 // Velocities relative to the velocity scale Γω + gT (plate speed, velocity gained in a
-// period): measured differences are ~1e-13 of it; 1e-11 leaves a 100x margin.
+// period): measured differences are up to 5e-13 of it; 1e-11 leaves a 20x margin.
 constexpr double kVelocityRelTol = 1e-11;
 
 struct Impacts : Observer {
