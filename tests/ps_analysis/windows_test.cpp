@@ -372,11 +372,17 @@ TEST_CASE("paper's Fig. 3 (f = 50, eps_A = 0.5): the unique-attractor level", "[
   const AttractorWindow w = unique_attractor_window(p, r);
   INFO(w.report());
   REQUIRE_FALSE(w.intervals.empty());
+  // The attractor set has holes (riding cycles in narrow Γ ranges): PS starts at the first
+  // interval's low end and ends at the last interval's high end.
   const AttractorInterval& first = w.intervals.front();
+  const AttractorInterval& last = w.intervals.back();
   // Fig. 3 reads "about 0.06 < Γ < 0.18".
   CHECK(first.low == Approx(0.06).margin(0.01));
   CHECK(first.low > r.unique[0].low.gamma);  // riding cycles take over just above the fold
-  WARN("unique attractor: " << first.low << " .. " << first.high << " (+-" << first.resolution
-                            << "); paper's upper end 0.18 differs by " << first.high - 0.18);
-  CHECK(first.high - 0.18 > 0.03);
+  WARN("unique attractor: " << first.low << " .. " << last.high << " in " << w.intervals.size()
+                            << " intervals (+-" << first.resolution << "); paper's upper end 0.18 differs by "
+                            << last.high - 0.18);
+  CHECK(last.high - 0.18 > 0.03);
+  // The last interval is the long one, ending where level 2 ends.
+  CHECK(last.high == Approx(r.unique[0].high.gamma).margin(2.0 * last.resolution));
 }

@@ -198,6 +198,7 @@ class Simulation {
   void predict_wall(std::uint32_t i, const Bead& self, Pending& p) const;
   double riding_pair_time(const Bead& self, std::uint32_t i, std::uint32_t j, double& again) const;
   void predict_all_of(std::uint32_t i);  // all three kinds, then schedule
+  void predict_both(std::uint32_t i, std::uint32_t j);  // the same for two beads that just collided
   void schedule(std::uint32_t i) noexcept;
   void predict_everything();
 
