@@ -45,14 +45,21 @@ add_library(syncseg_tools STATIC
   syncseg/orbit.cpp
   syncseg/windows_map.cpp
   syncseg/fig3.cpp
-  syncseg/bench_ps.cpp)
+  syncseg/bench_ps.cpp
+  syncseg/xyz.cpp
+  syncseg/simulate_scene.cpp
+  syncseg/simulate_checkpoint.cpp
+  syncseg/simulate_figures.cpp
+  syncseg/simulate_outputs.cpp
+  syncseg/simulate.cpp
+  syncseg/bench_edmd.cpp)
 target_compile_features(syncseg_tools PUBLIC cxx_std_20)
 # Headers are included as "syncseg/<file>.hpp" (core's are "syncseg/core/<file>.hpp").
 target_include_directories(syncseg_tools
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(syncseg_tools
-  PUBLIC syncseg::core syncseg::ps_analysis CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt
+  PUBLIC syncseg::core syncseg::ps_analysis syncseg::edmd CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt
   PRIVATE $<BUILD_INTERFACE:syncseg_build_flags>)
 
 add_executable(syncseg syncseg/main.cpp)

@@ -20,3 +20,8 @@ add_dependencies(tools_cli_test syncseg)
 syncseg_add_test(tools_ps_cli_test SOURCES tools_ps_cli_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_ps_cli_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_ps_cli_test syncseg)
+# `syncseg simulate` (the scene reader, and the program end to end: outputs, bad scenes,
+# kill -9 and --resume).
+syncseg_add_test(tools_simulate_test SOURCES tools_simulate_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_simulate_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_simulate_test syncseg)

@@ -1,4 +1,4 @@
-// `syncseg bench`: the group of benchmarks; each lives in its own file (bench_core.cpp, bench_ps.cpp).
+// `syncseg bench`: the group of benchmarks; each lives in its own file (bench_core.cpp, bench_ps.cpp, bench_edmd.cpp).
 
 #include "syncseg/subcommands.hpp"
 
@@ -9,6 +9,7 @@ void register_bench(CLI::App& app, const Invocation& invocation) {
   bench->require_subcommand(1);
   register_bench_core(*bench, invocation);
   register_bench_ps(*bench, invocation);
+  register_bench_edmd(*bench, invocation);
 }
 
 }  // namespace syncseg::tools

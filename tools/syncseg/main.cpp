@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   register_orbit(app, invocation);
   register_windows_map(app, invocation);
   register_fig3(app, invocation);
+  register_simulate(app, invocation);
   register_bench(app, invocation);
   return run_app(app, argc, argv);
 }

@@ -27,11 +27,16 @@ void register_windows_map(CLI::App& app, const Invocation& invocation);
 /// `syncseg fig3 [scene.toml] [flags]`: plate phases at the impacts against Gamma (paper Fig. 3).
 void register_fig3(CLI::App& app, const Invocation& invocation);
 
+/// `syncseg simulate [scene.toml] [--resume] [flags]`: the many-bead bilayer (Figs. 4, 5, 6).
+void register_simulate(CLI::App& app, const Invocation& invocation);
+
 /// `syncseg bench <what>`: the group of benchmarks (bench.cpp).
 void register_bench(CLI::App& app, const Invocation& invocation);
 /// `syncseg bench core`: first-contact solves/s and one-bead collisions/s with the error achieved.
 void register_bench_core(CLI::App& bench, const Invocation& invocation);
 /// `syncseg bench ps`: one exact window and the Fig. 7 map against brute-force Gamma scans.
 void register_bench_ps(CLI::App& bench, const Invocation& invocation);
+/// `syncseg bench edmd`: events/s and collisions/s of the event-driven simulator against N.
+void register_bench_edmd(CLI::App& bench, const Invocation& invocation);
 
 }  // namespace syncseg::tools

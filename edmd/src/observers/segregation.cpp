@@ -150,7 +150,8 @@ void SegregationObserver::on_sample(const Simulation& sim) {
       if (late) mob_late_[std::size_t(b)] += ke[i], ++mob_late_n_[std::size_t(b)];
     }
   }
-  next_ += options_.interval;
+  // From the start time, not by accumulation: no sample is lost to rounding.
+  next_ = options_.start + double(samples_.size()) * options_.interval;
 }
 
 PowerLawFit SegregationObserver::fit_length(double from) const {

@@ -1,0 +1,150 @@
+#include "syncseg/simulate_checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "syncseg/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace syncseg::tools {
+namespace {
+
+constexpr char kMagic[16] = {'S', 'Y', 'N', 'C', 'S', 'E', 'G', '-', 'S', 'I', 'M', '-', 'C', 'K', 'P', 'T'};
+constexpr std::uint32_t kVersion = 1;
+
+void write_all(int fd, const char* data, std::size_t size, const fs::path& path) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw RunError(fmt::format("cannot write checkpoint {}: {}", path.string(), std::strerror(errno)));
+    }
+    data += n;
+    size -= std::size_t(n);
+  }
+}
+
+}  // namespace
+
+void BinaryWriter::put_beads(const std::vector<edmd::Simulation::BeadView>& beads) {
+  put(std::uint64_t(beads.size()));
+  for (const auto& b : beads) {
+    put(b.x), put(b.y), put(b.z), put(b.vx), put(b.vy), put(b.vz);
+    put(b.id), put(b.species), put(std::uint8_t(b.motion));
+  }
+}
+
+std::string BinaryReader::get_string() {
+  const auto n = get<std::uint64_t>();
+  need(n);
+  std::string s(bytes_.substr(pos_, n));
+  pos_ += n;
+  return s;
+}
+
+std::vector<edmd::Simulation::BeadView> BinaryReader::get_beads() {
+  const auto n = get<std::uint64_t>();
+  need(n);  // at least a byte per bead: guards the allocation
+  std::vector<edmd::Simulation::BeadView> beads(n);
+  for (auto& b : beads) {
+    b.x = get<double>(), b.y = get<double>(), b.z = get<double>();
+    b.vx = get<double>(), b.vy = get<double>(), b.vz = get<double>();
+    b.id = get<std::uint32_t>();
+    b.species = get<std::uint8_t>();
+    b.motion = edmd::Motion(get<std::uint8_t>());
+  }
+  return beads;
+}
+
+void BinaryReader::need(std::size_t n) const {
+  if (n > bytes_.size() - pos_) throw std::runtime_error("checkpoint: truncated");
+}
+
+std::uint64_t fnv1a(std::string_view bytes) noexcept {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+void write_checkpoint_file(const fs::path& path, const std::string& payload) {
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw RunError(fmt::format("cannot create checkpoint directory {}: {}", dir.string(), ec.message()));
+  const fs::path tmp = dir / fmt::format(".{}.tmp-{}", path.filename().string(), ::getpid());
+
+  BinaryWriter head;
+  for (const char c : kMagic) head.put(c);
+  head.put(kVersion);
+  head.put(std::uint64_t(payload.size()));
+  BinaryWriter tail;
+  tail.put(fnv1a(payload));
+
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw RunError(fmt::format("cannot write checkpoint {}: {}", tmp.string(), std::strerror(errno)));
+  try {
+    write_all(fd, head.bytes().data(), head.bytes().size(), tmp);
+    write_all(fd, payload.data(), payload.size(), tmp);
+    write_all(fd, tail.bytes().data(), tail.bytes().size(), tmp);
+    if (::fsync(fd) != 0) throw RunError(fmt::format("cannot sync checkpoint {}: {}", tmp.string(), std::strerror(errno)));
+  } catch (...) {
+    ::close(fd);
+    fs::remove(tmp, ec);
+    throw;
+  }
+  if (::close(fd) != 0) {
+    fs::remove(tmp, ec);
+    throw RunError(fmt::format("cannot write checkpoint {}: {}", tmp.string(), std::strerror(errno)));
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw RunError(fmt::format("cannot move checkpoint into place at {}: {}", path.string(), ec.message()));
+  }
+  // The rename itself reaches the disk with the directory.
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+std::string read_checkpoint_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError(fmt::format("{}: no checkpoint to resume ({}); run without --resume to start afresh", path.string(),
+                                 std::strerror(errno)));
+  std::ostringstream all;
+  all << in.rdbuf();
+  const std::string bytes = all.str();
+  const std::size_t head = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+  auto damaged = [&](const std::string& why) {
+    return InputError(fmt::format("{}: not a usable checkpoint ({}); run without --resume to start afresh",
+                                  path.string(), why));
+  };
+  if (bytes.size() < head + sizeof(std::uint64_t) || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw damaged("not a syncseg simulate checkpoint");
+  BinaryReader r(std::string_view(bytes).substr(sizeof kMagic));
+  const auto version = r.get<std::uint32_t>();
+  if (version != kVersion) throw damaged(fmt::format("format version {}, this program reads {}", version, kVersion));
+  const auto size = r.get<std::uint64_t>();
+  if (size != bytes.size() - head - sizeof(std::uint64_t)) throw damaged("truncated");
+  std::string payload = bytes.substr(head, size);
+  std::uint64_t checksum = 0;
+  std::memcpy(&checksum, bytes.data() + head + size, sizeof checksum);
+  if (checksum != fnv1a(payload)) throw damaged("checksum mismatch");
+  return payload;
+}
+
+}  // namespace syncseg::tools

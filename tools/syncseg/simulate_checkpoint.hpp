@@ -1,0 +1,75 @@
+#pragma once
+// Checkpoints of `syncseg simulate`: a binary file holding everything a run needs to go
+// on as if it had never stopped (the Simulation, every observer, the run index and the
+// bookkeeping of the runs already done), guarded by the scene's fingerprint and a
+// checksum. Written atomically: to a temporary file in the same directory, fsync'ed, then
+// renamed over the previous checkpoint (and the directory fsync'ed), so a run killed at
+// any instant leaves either the old checkpoint or the new one, never a torn file.
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include "syncseg/edmd/simulation.hpp"
+
+namespace syncseg::tools {
+
+/// Raw little-endian-as-the-host binary packing of trivially copyable values.
+class BinaryWriter {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  void put_string(std::string_view s) {
+    put(std::uint64_t(s.size()));
+    bytes_.append(s.data(), s.size());
+  }
+  void put_beads(const std::vector<edmd::Simulation::BeadView>& beads);
+  const std::string& bytes() const noexcept { return bytes_; }
+  std::string take() { return std::move(bytes_); }
+
+ private:
+  std::string bytes_;
+};
+
+/// Reads what BinaryWriter wrote; a short or corrupt file throws std::runtime_error.
+class BinaryReader {
+ public:
+  explicit BinaryReader(std::string_view bytes) : bytes_(bytes) {}
+  template <class T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  std::string get_string();
+  std::vector<edmd::Simulation::BeadView> get_beads();
+  bool done() const noexcept { return pos_ == bytes_.size(); }
+
+ private:
+  void need(std::size_t n) const;
+  std::string_view bytes_;
+  std::size_t pos_ = 0;
+};
+
+/// 64-bit FNV-1a.
+std::uint64_t fnv1a(std::string_view bytes) noexcept;
+
+/// Frame `payload` (magic, version, length, payload, checksum) and write it atomically to
+/// `path`, creating its directory. Throws RunError.
+void write_checkpoint_file(const std::filesystem::path& path, const std::string& payload);
+
+/// The payload of a checkpoint written by write_checkpoint_file. Throws InputError when
+/// the file is missing, not a checkpoint, or damaged.
+std::string read_checkpoint_file(const std::filesystem::path& path);
+
+}  // namespace syncseg::tools
