@@ -783,12 +783,14 @@ RunStatus Simulation::run_until(double until) {
     const double t_end = until - base;
     const double t_sample = observers_.empty() ? kNever : next_sample_time() - base;
     const double t_event = queue_.top_time();
+    // A sample due a rounding after the end (k·interval against t_end) is still taken.
+    const double end_slack = 4.0 * std::numeric_limits<double>::epsilon() * (std::abs(until) + rebase_interval_);
     const double t_global = std::min({t_end, t_sample, rebase_interval_});
     if (t_global <= t_event) {
-      if (t_sample <= t_end && t_sample <= rebase_interval_) {
-        now_ = std::max(now_, t_sample);
+      if (t_sample <= t_end + end_slack && (t_sample <= rebase_interval_ || t_end < rebase_interval_)) {
+        now_ = std::max(now_, std::min(t_sample, t_end));  // never past the end: runs split anywhere agree
         for (Observer* o : observers_)
-          if (o->next_sample() - base <= now_) o->on_sample(*this);
+          if (o->next_sample() - base <= std::max(now_, t_sample)) o->on_sample(*this);
         continue;
       }
       if (rebase_interval_ <= t_end) {
