@@ -802,6 +802,17 @@ RunStatus Simulation::run_until(double until) {
       return counters_.contact_failures > 0 ? RunStatus::Failed : RunStatus::Completed;
     }
     process(queue_.top());
+#ifndef NDEBUG
+    // Debug builds check as they go, every 2^16 events, that no beads overlap and none is
+    // beyond a plate, at a tolerance of 1e-7 diameters: rounding in lazily advanced
+    // positions and pressed contacts stay below ~1e-8; a tunnelling bead does not. (Missed
+    // events would show as overlaps; the tests compare full re-predictions directly.)
+    if ((++debug_events_ & 0xffff) == 0) {
+      const InvariantReport r = check_invariants(1e-7);
+      if (r.overlaps > 0 || r.outside > 0)
+        throw std::logic_error("edmd: " + r.report() + " at t = " + std::to_string(time()));
+    }
+#endif
   }
 }
 

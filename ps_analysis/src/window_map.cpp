@@ -9,6 +9,7 @@ const char* to_string(MapAxis a) noexcept {
     case MapAxis::Frequency: return "frequency";
     case MapAxis::Room: return "H";
     case MapAxis::Gravity: return "gravity";
+    case MapAxis::Restitution: return "restitution";
   }
   return "?";
 }
@@ -61,16 +62,18 @@ WindowMap window_map(const OrbitParams& base, const std::vector<SpeciesSpec>& sp
       case MapAxis::Frequency: point.params.frequency = x; break;
       case MapAxis::Room: point.params.room = x; break;
       case MapAxis::Gravity: point.params.gravity = x; break;
+      case MapAxis::Restitution: point.params.restitution = x; break;
     }
     for (const auto& s : species) {
       OrbitParams p = point.params;
-      p.restitution = s.restitution;
+      if (axis != MapAxis::Restitution) p.restitution = s.restitution;
       const WindowReport r = find_windows(p, options);
       SpeciesWindow w;
       w.species = s;
+      w.species.restitution = p.restitution;
       w.stable = r.stable;
       w.unique = r.unique;
-      w.closed = closed_form_window(s.restitution, p.room);
+      w.closed = closed_form_window(p.restitution, p.room);
       w.max_error = r.max_error;
       map.max_error = std::max(map.max_error, r.max_error);
       point.species.push_back(std::move(w));

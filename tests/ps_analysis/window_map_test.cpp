@@ -172,3 +172,23 @@ TEST_CASE("window_map rejects an empty species list and bad options", "[window_m
   const WindowMap empty = window_map(OrbitParams{}, {{"A", 0.5}}, MapAxis::Frequency, {});
   CHECK(empty.points.empty());
 }
+
+TEST_CASE("window_map over the restitution: each point is find_windows at that eps", "[window_map]") {
+  const OrbitParams base;  // H = 0.5, f = 50, g = 980
+  const WindowMap map = window_map(base, {{"A", 0.5}}, MapAxis::Restitution, {0.3, 0.8});
+  REQUIRE(map.points.size() == 2);
+  for (const auto& point : map.points) {
+    OrbitParams p = base;
+    p.restitution = point.axis_value;
+    const WindowReport direct = find_windows(p);
+    const SpeciesWindow& w = point.species.front();
+    CHECK(w.species.restitution == point.axis_value);
+    REQUIRE(w.stable);
+    REQUIRE(direct.stable);
+    // The same computation: equal to the last bit.
+    CHECK(w.stable->low.gamma == direct.stable->low.gamma);
+    CHECK(w.stable->high.gamma == direct.stable->high.gamma);
+    // Closed forms follow the axis value, not the species' own ε.
+    CHECK(w.closed.gamma_min == closed_form_window(point.axis_value, p.room).gamma_min);
+  }
+}

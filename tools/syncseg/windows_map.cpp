@@ -44,7 +44,8 @@ const TableSpec& map_scene_schema() {
     TableSpec axis = table_spec(
         "axis", "the axis the windows are continued over; its parameter's own key is then ignored",
         {
-            string_key("name", "f", Range::one_of({"f", "H", "g"}), "f: drive.frequency, H: gap.H, g: gravity"),
+            string_key("name", "f", Range::one_of({"f", "H", "g", "eps"}),
+                       "f: drive.frequency, H: gap.H, g: gravity, eps: every species' restitution (use one species)"),
             string_key("spacing", "log", Range::one_of({"log", "linear", "list"}),
                        "log or linear: count values from `from` to `to`; list: the values in `values`"),
             number_key("from", 20.0, Range::at_least(0), "", "first value (log spacing: > 0)"),
@@ -122,6 +123,7 @@ struct AxisSpec {
       case ps::MapAxis::Frequency: return "f (1/time unit)";
       case ps::MapAxis::Room: return "H (bead diameters)";
       case ps::MapAxis::Gravity: return "g (bead diameters per time unit^2)";
+      case ps::MapAxis::Restitution: return "eps (bead-plate restitution)";
     }
     return name;
   }
@@ -131,8 +133,14 @@ AxisSpec read_axis(const SceneDocument& doc, const ps::OrbitParams& base) {
   AxisSpec a;
   a.name = doc.string("axis.name");
   a.spacing = doc.string("axis.spacing");
-  a.axis = a.name == "f" ? ps::MapAxis::Frequency : a.name == "H" ? ps::MapAxis::Room : ps::MapAxis::Gravity;
-  const char* param_key = a.axis == ps::MapAxis::Frequency ? "drive.frequency" : a.axis == ps::MapAxis::Room ? "gap.H" : "gravity";
+  a.axis = a.name == "f"   ? ps::MapAxis::Frequency
+           : a.name == "H" ? ps::MapAxis::Room
+           : a.name == "g" ? ps::MapAxis::Gravity
+                           : ps::MapAxis::Restitution;
+  const char* param_key = a.axis == ps::MapAxis::Frequency ? "drive.frequency"
+                          : a.axis == ps::MapAxis::Room    ? "gap.H"
+                          : a.axis == ps::MapAxis::Gravity ? "gravity"
+                                                           : "restitution";
   // Each value must make valid parameters; errors point at the key that gave it.
   auto check = [&](double x, const std::string& key) {
     ps::OrbitParams p = base;
@@ -140,6 +148,7 @@ AxisSpec read_axis(const SceneDocument& doc, const ps::OrbitParams& base) {
       case ps::MapAxis::Frequency: p.frequency = x; break;
       case ps::MapAxis::Room: p.room = x; break;
       case ps::MapAxis::Gravity: p.gravity = x; break;
+      case ps::MapAxis::Restitution: p.restitution = x; break;
     }
     doc.validate_with([&] { p.validate(); }, {{param_key, key}});
   };
@@ -511,7 +520,8 @@ void print_text(const std::string& name, const AxisSpec& axis, const ps::OrbitPa
   }
   for (std::size_t sp = 0; sp < species.size() && !map.points.empty(); ++sp) {
     const auto& c = map.points.back().species[sp].closed;
-    if (axis.axis != ps::MapAxis::Room)
+    // The closed forms depend on ε and H only (see the CSV for their values along those axes).
+    if (axis.axis != ps::MapAxis::Room && axis.axis != ps::MapAxis::Restitution)
       fmt::print("closed forms for {}: Γ_min = {:.7g}, Γ_max = {:.7g} (independent of {})\n", species[sp].name,
                  c.gamma_min, c.gamma_max, axis.name);
   }

@@ -236,6 +236,7 @@ class Simulation {
   core::PlateMotion plates_;
   std::mt19937_64 rng_;
   mutable Counters counters_;
+  std::uint64_t debug_events_ = 0;  // debug builds: events since the start, for invariant checks
 
   std::vector<Observer*> observers_, pair_observers_, plate_observers_;
 };

@@ -1,5 +1,5 @@
 #pragma once
-// The window boundaries continued over one axis (f by default; H or g too), for each
+// The window boundaries continued over one axis (f by default; H, g or ε too), for each
 // species: the predicted regions of the paper's Fig. 7 — both species in PS, only the
 // first in PS, neither — with the closed forms beside the exact windows.
 
@@ -13,7 +13,8 @@
 
 namespace syncseg::ps {
 
-enum class MapAxis : std::uint8_t { Frequency, Room, Gravity };
+/// Restitution sets every species' ε to the axis value: a map over ε is for one species.
+enum class MapAxis : std::uint8_t { Frequency, Room, Gravity, Restitution };
 const char* to_string(MapAxis a) noexcept;
 
 struct SpeciesSpec {
