@@ -192,6 +192,24 @@ void Simulation::build_cells() {
   grid_ = std::make_unique<Grid>();
   Grid& g = *grid_;
   g.dims = geometry_ == Geometry::Bilayer ? 2 : 3;
+  // For every offset d of a partner's cell, the cells of the union of the two beads'
+  // neighbourhoods, as offsets from the first bead's cell, with membership bits.
+  union_offsets_.assign(27, {});
+  const int zr = g.dims == 3 ? 1 : 0;
+  for (int dz = -zr; dz <= zr; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        auto& table = union_offsets_[std::size_t((dz + 1) * 9 + (dy + 1) * 3 + (dx + 1))];
+        for (int oz = std::min(-zr, dz - zr); oz <= std::max(zr, dz + zr); ++oz)
+          for (int oy = std::min(-1, dy - 1); oy <= std::max(1, dy + 1); ++oy)
+            for (int ox = std::min(-1, dx - 1); ox <= std::max(1, dx + 1); ++ox) {
+              const bool near_a = std::abs(ox) <= 1 && std::abs(oy) <= 1 && std::abs(oz) <= zr;
+              const bool near_b = std::abs(ox - dx) <= 1 && std::abs(oy - dy) <= 1 && std::abs(oz - dz) <= zr;
+              if (near_a || near_b)
+                table.push_back({std::int8_t(ox), std::int8_t(oy), std::int8_t(oz),
+                                 std::uint8_t((near_a ? 1 : 0) | (near_b ? 2 : 0))});
+            }
+      }
   g.n = int(std::floor(box_));  // side >= 1 diameter: contacts only between neighbouring cells
   g.size = box_ / g.n;
   const std::size_t cells = g.cell_count();
@@ -400,35 +418,52 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j) {
   double best_a = kNever, best_b = kNever;
   std::uint32_t partner_a = kNoPartner, partner_b = kNoPartner;
   int ci[3] = {g.coord[3 * i], g.coord[3 * i + 1], g.coord[3 * i + 2]};
-  int d[3] = {0, 0, 0}, lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  int d[3] = {0, 0, 0};
   for (int ax = 0; ax < g.dims; ++ax) {
     int off = g.coord[3 * j + ax] - ci[ax];
     if (off > 1) off -= g.n;
     if (off < -1) off += g.n;
-    d[ax] = off;
-    lo[ax] = std::min(-1, off - 1);
-    hi[ax] = std::max(1, off + 1);
+    d[ax] = std::clamp(off, -1, 1);  // colliding beads sit in the same or adjacent cells
   }
-  for (int oz = lo[2]; oz <= hi[2]; ++oz)
-    for (int oy = lo[1]; oy <= hi[1]; ++oy)
-      for (int ox = lo[0]; ox <= hi[0]; ++ox) {
-        const bool near_a = std::abs(ox) <= 1 && std::abs(oy) <= 1 && std::abs(oz) <= 1;
-        const bool near_b = std::abs(ox - d[0]) <= 1 && std::abs(oy - d[1]) <= 1 && std::abs(oz - d[2]) <= 1;
-        if (!near_a && !near_b) continue;
-        const int c = g.index(g.wrap(ci[0] + ox), g.wrap(ci[1] + oy), g.dims == 3 ? g.wrap(ci[2] + oz) : 0);
+  // First gather the neighbours (walking the cell lists touches only the small link
+  // arrays) and prefetch their records, so that the bead loads, which dominate, are all in
+  // flight together instead of one after another.
+  constexpr int kGather = 256;
+  std::uint32_t who[kGather];
+  std::uint8_t near[kGather];  // bit 0: a neighbour of a; bit 1: of b
+  int gathered = 0;
+  auto evaluate = [&](int upto) {
+    for (int m = 0; m < upto; ++m) {
+      const std::uint32_t k = who[m];
+      const Bead& q = beads_[k];
+      if ((near[m] & 1) && k != i) {
+        const double t = straight_pair_time(a, speed_a, q, L, gravity, cube);
+        if (t < best_a) best_a = t, partner_a = k;
+      }
+      if ((near[m] & 2) && k != j) {
+        const double t = straight_pair_time(b, speed_b, q, L, gravity, cube);
+        if (t < best_b) best_b = t, partner_b = k;
+      }
+    }
+  };
+  // The union's cells: offsets from i's cell with a membership mask, tabulated once per
+  // offset d of j's cell (27 in 3D, 9 in 2D).
+  const auto& table = union_offsets_[std::size_t((d[2] + 1) * 9 + (d[1] + 1) * 3 + (d[0] + 1))];
+  for (const UnionCell& u : table) {
+      const int c = g.index(g.wrap(ci[0] + u.dx), g.wrap(ci[1] + u.dy), g.dims == 3 ? g.wrap(ci[2] + u.dz) : 0);
+      const bool near_a = u.mask & 1, near_b = u.mask & 2;
         for (std::int32_t kk = g.head[c]; kk >= 0; kk = g.next[kk]) {
-          const std::uint32_t k = std::uint32_t(kk);
-          const Bead& q = beads_[k];
-          if (near_a && k != i) {
-            const double t = straight_pair_time(a, speed_a, q, L, gravity, cube);
-            if (t < best_a) best_a = t, partner_a = k;
+          if (gathered == kGather) {
+            evaluate(gathered);
+            gathered = 0;
           }
-          if (near_b && k != j) {
-            const double t = straight_pair_time(b, speed_b, q, L, gravity, cube);
-            if (t < best_b) best_b = t, partner_b = k;
-          }
+          __builtin_prefetch(&beads_[std::size_t(kk)]);
+          who[gathered] = std::uint32_t(kk);
+          near[gathered] = std::uint8_t((near_a ? 1 : 0) | (near_b ? 2 : 0));
+          ++gathered;
         }
       }
+  evaluate(gathered);
   pa.pair = best_a;
   pa.partner = partner_a;
   if (partner_a != kNoPartner) pa.partner_counter = counter_[partner_a];
@@ -479,6 +514,43 @@ void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) co
   if (partner != kNoPartner) p.partner_counter = counter_[partner];
 }
 
+void Simulation::scan_cells(std::uint32_t i, const Bead& a, const int* cells, int count, Pending& p) const {
+  if (riding_ != 0) {  // pairs with a riding bead take the general path
+    for (int k = 0; k < count; ++k) scan_cell(i, a, cells[k], p);
+    return;
+  }
+  // Gather the neighbours first (walking the cell lists touches only the small link
+  // arrays) and prefetch their records, so that the bead loads are in flight together.
+  const Grid& g = *grid_;
+  const bool cube = geometry_ == Geometry::PeriodicCube;
+  const double L = box_, gravity = gravity_;
+  const double speed_a = std::abs(a.vx) + std::abs(a.vy) + std::abs(a.vz);
+  double best = p.pair;
+  std::uint32_t partner = p.partner;
+  constexpr int kGather = 128;
+  std::uint32_t who[kGather];
+  int gathered = 0;
+  auto evaluate = [&] {
+    for (int m = 0; m < gathered; ++m) {
+      const std::uint32_t k = who[m];
+      const double t = straight_pair_time(a, speed_a, beads_[k], L, gravity, cube);
+      if (t < best) best = t, partner = k;
+    }
+    gathered = 0;
+  };
+  for (int c = 0; c < count; ++c)
+    for (std::int32_t kk = g.head[cells[c]]; kk >= 0; kk = g.next[kk]) {
+      if (std::uint32_t(kk) == i) continue;
+      if (gathered == kGather) evaluate();
+      __builtin_prefetch(&beads_[std::size_t(kk)]);
+      who[gathered++] = std::uint32_t(kk);
+    }
+  evaluate();
+  p.pair = best;
+  p.partner = partner;
+  if (partner != kNoPartner) p.partner_counter = counter_[partner];
+}
+
 void Simulation::predict_pairs(std::uint32_t i, const Bead& a, Pending& p) const {
   const Grid& g = *grid_;
   p.pair = kNever;
@@ -486,15 +558,18 @@ void Simulation::predict_pairs(std::uint32_t i, const Bead& a, Pending& p) const
   const int cx = g.coord[3 * i], cy = g.coord[3 * i + 1], cz = g.coord[3 * i + 2];
   const int xs[3] = {g.wrap(cx - 1), cx, g.wrap(cx + 1)};
   const int ys[3] = {g.wrap(cy - 1), cy, g.wrap(cy + 1)};
+  int cells[27];
+  int n = 0;
   if (g.dims == 2) {
     for (const int y : ys)
-      for (const int x : xs) scan_cell(i, a, g.index(x, y, 0), p);
-    return;
+      for (const int x : xs) cells[n++] = g.index(x, y, 0);
+  } else {
+    const int zs[3] = {g.wrap(cz - 1), cz, g.wrap(cz + 1)};
+    for (const int z : zs)
+      for (const int y : ys)
+        for (const int x : xs) cells[n++] = g.index(x, y, z);
   }
-  const int zs[3] = {g.wrap(cz - 1), cz, g.wrap(cz + 1)};
-  for (const int z : zs)
-    for (const int y : ys)
-      for (const int x : xs) scan_cell(i, a, g.index(x, y, z), p);
+  scan_cells(i, a, cells, n, p);
 }
 
 void Simulation::predict_cell(std::uint32_t i, const Bead& b, Pending& p) const {
@@ -693,14 +768,17 @@ void Simulation::cross_cell(std::uint32_t i) {
     int o[3] = {g.coord[3 * i], g.coord[3 * i + 1], g.coord[3 * i + 2]};
     o[axis] = g.wrap(o[axis] + dir);
     const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : (g.dims == 3 ? 2 : -1);
+    int cells[9];
+    int n = 0;
     for (int du = -1; du <= 1; ++du) {
       for (int dv = (v < 0 ? 0 : -1); dv <= (v < 0 ? 0 : 1); ++dv) {
         int q[3] = {o[0], o[1], o[2]};
         q[u] = g.wrap(q[u] + du);
         if (v >= 0) q[v] = g.wrap(q[v] + dv);
-        scan_cell(i, b, g.index(q[0], q[1], g.dims == 3 ? q[2] : 0), p);
+        cells[n++] = g.index(q[0], q[1], g.dims == 3 ? q[2] : 0);
       }
     }
+    scan_cells(i, b, cells, n, p);
   }
   predict_cell(i, b, p);
   schedule(i);

@@ -194,6 +194,7 @@ class Simulation {
   // Predictions, from bead i's state `self` at now; they write into `p` only.
   void predict_pairs(std::uint32_t i, const Bead& self, Pending& p) const;
   void scan_cell(std::uint32_t i, const Bead& self, int cell, Pending& p) const;
+  void scan_cells(std::uint32_t i, const Bead& self, const int* cells, int count, Pending& p) const;
   void predict_cell(std::uint32_t i, const Bead& self, Pending& p) const;
   void predict_wall(std::uint32_t i, const Bead& self, Pending& p) const;
   double riding_pair_time(const Bead& self, std::uint32_t i, std::uint32_t j, double& again) const;
@@ -231,6 +232,11 @@ class Simulation {
   std::size_t n_species_ = 0;
 
   std::unique_ptr<Grid> grid_;
+  struct UnionCell {
+    std::int8_t dx, dy, dz;
+    std::uint8_t mask;  // bit 0: in the first bead's neighbourhood, bit 1: in the second's
+  };
+  std::vector<std::vector<UnionCell>> union_offsets_;  // by the partner's cell offset
   Scheduler queue_;
   std::unique_ptr<core::ContactSolver> contact_;
   core::PlateMotion plates_;
