@@ -10,7 +10,9 @@
 #include <numeric>
 #include <ostream>
 #include <sstream>
+#include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include "syncseg/core/impact.hpp"
 #include "syncseg/core/riding.hpp"
@@ -52,7 +54,51 @@ constexpr double kProbeOverlap = 1e-10;
 constexpr std::int64_t kReorderRebases = 32;
 
 constexpr std::uint32_t kCheckpointMagic = 0x53594e43;  // "SYNC"
-constexpr std::uint32_t kCheckpointVersion = 1;
+constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the parameters' fingerprint
+
+// FNV-1a over every parameter's bytes (doubles by bit pattern): a checkpoint remembers the
+// parameters it was written with, so one of another system with the same bead count (a
+// different Γ, ε, box or seed) is refused rather than resumed under the wrong physics.
+class Fingerprint {
+ public:
+  template <class T>
+  void add(const T& value) noexcept {
+    static_assert(std::is_trivially_copyable_v<T>);
+    unsigned char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    for (const unsigned char b : bytes) hash_ = (hash_ ^ b) * 0x100000001b3ull;
+  }
+  void add(const std::string& text) noexcept {
+    add(std::uint64_t(text.size()));
+    for (const char c : text) add(c);
+  }
+  std::uint64_t value() const noexcept { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ull;
+};
+
+std::uint64_t fingerprint_of(const SystemParams& p) noexcept {
+  Fingerprint f;
+  f.add(p.geometry);
+  f.add(p.drive.amplitude);
+  f.add(p.drive.frequency);
+  f.add(p.room);
+  f.add(p.gravity);
+  f.add(p.box);
+  f.add(std::uint64_t(p.restitution.size()));
+  for (std::size_t a = 0; a < p.restitution.size(); ++a) {
+    f.add(p.restitution.species[a]);
+    f.add(p.restitution.plate[a]);
+    for (const double e : p.restitution.pair[a]) f.add(e);
+  }
+  for (const std::int64_t c : p.counts) f.add(c);
+  f.add(p.tc);
+  f.add(p.roughness);
+  f.add(p.seed);
+  f.add(p.initial_speed);
+  return f.value();
+}
 
 using QuietPolicy = boost::math::policies::policy<
     boost::math::policies::evaluation_error<boost::math::policies::ignore_error>,
@@ -965,6 +1011,7 @@ std::string Simulation::report() const {
 void Simulation::save(std::ostream& out) const {
   put(out, kCheckpointMagic);
   put(out, kCheckpointVersion);
+  put(out, fingerprint_of(params_));
   const std::uint64_t n = beads_.size();
   put(out, n);
   put(out, epoch_);
@@ -995,10 +1042,15 @@ void Simulation::load(std::istream& in) {
   get(in, version);
   if (magic != kCheckpointMagic || version != kCheckpointVersion)
     throw std::runtime_error("checkpoint: not a syncseg checkpoint of this version");
+  std::uint64_t written_for = 0;
+  get(in, written_for);
   std::uint64_t n = 0;
   get(in, n);
   if (n != beads_.size())
     throw std::runtime_error("checkpoint: " + std::to_string(n) + " beads, the scene has " + std::to_string(beads_.size()));
+  if (written_for != fingerprint_of(params_))
+    throw std::runtime_error("checkpoint: written for other parameters (drive, gap, box, restitution, species counts, "
+                             "tc, roughness, seed or initial speed differ from the scene's)");
   const std::size_t cells = grid_->head.size();
   get(in, epoch_);
   get(in, now_);

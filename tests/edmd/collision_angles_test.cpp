@@ -6,6 +6,8 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "syncseg/edmd/observers/collision_angles.hpp"
 
@@ -177,5 +179,21 @@ TEST_CASE("collision angles: options are validated, and the state survives a che
     CHECK(copy.mean_angle(q) == obs.mean_angle(q));
     const auto x = copy.effective_restitution(q), y = obs.effective_restitution(q);
     for (std::size_t k = 0; k < x.size(); ++k) CHECK((x[k] == y[k] || (std::isnan(x[k]) && std::isnan(y[k]))));
+  }
+}
+
+TEST_CASE("collision angles: a checkpoint written with other bins is refused", "[collision_angles][checkpoint]") {
+  CollisionAngleObserver obs(2, {});
+  obs.on_pair(collision(0.3, 0, 1, 0.6));
+  std::stringstream buf;
+  obs.save(buf);
+  CollisionAngleOptions other;
+  other.bins = 2 * CollisionAngleOptions{}.bins;
+  CollisionAngleObserver copy(2, other);
+  try {
+    copy.load(buf);
+    FAIL("loaded a histogram of other bins");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()).find("collision-angle histogram") != std::string::npos);
   }
 }

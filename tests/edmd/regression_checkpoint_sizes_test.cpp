@@ -20,8 +20,8 @@ using namespace syncseg::edmd;
 
 namespace {
 
-// Offsets in Simulation::save's layout: header, counters, then size-prefixed arrays.
-constexpr std::size_t kHeader = 4 + 4 + 8 + 8 + 8 + sizeof(Counters);
+// Offsets in Simulation::save's layout: the header, then size-prefixed arrays.
+constexpr std::size_t kHeader = edmd::test::kCheckpointHeader;
 
 std::string checkpoint_of(Simulation& sim) {
   std::stringstream out;

@@ -34,7 +34,7 @@ void relabel(Simulation& sim, const std::function<std::uint8_t(double, double)>&
   sim.save(out);
   std::string bytes = out.str();
   const std::uint64_t n = sim.size();
-  std::size_t at = 4 + 4 + 8 + 8 + 8 + sizeof(Counters);
+  std::size_t at = edmd::test::kCheckpointHeader;
   auto skip_array = [&](std::size_t element) {
     std::uint64_t size = 0;
     REQUIRE(at + 8 <= bytes.size());
@@ -261,13 +261,19 @@ TEST_CASE("segregation: power-law fit of L(t)", "[segregation]") {
     samples.push_back(s);
   }
   samples.push_back({});  // t = 0: excluded (log 0)
+  const SegregationOptions o = options();
   std::stringstream buf;
   auto put = [&](const auto& v) { buf.write(reinterpret_cast<const char*>(&v), sizeof(v)); };
-  put(100.0);
+  put(o.start + double(samples.size()) * o.interval);  // the next sample, on the observer's schedule
   put(std::uint64_t(samples.size()));
   buf.write(reinterpret_cast<const char*>(samples.data()), std::streamsize(samples.size() * sizeof(SegregationSample)));
-  for (int k = 0; k < 7; ++k) put(std::uint64_t(0));
-  SegregationObserver obs(p, options());
+  put(std::uint64_t(0));  // field: not sampled yet
+  put(std::uint64_t(0));  // relabelled statistics: none yet
+  for (int k = 0; k < 4; ++k) {  // mobility sums and counts: zero
+    put(std::uint64_t(o.mobility_bins));
+    for (int b = 0; b < o.mobility_bins; ++b) put(std::int64_t(0));
+  }
+  SegregationObserver obs(p, o);
   obs.load(buf);
   REQUIRE(obs.samples().size() == 9);
 
@@ -281,4 +287,39 @@ TEST_CASE("segregation: power-law fit of L(t)", "[segregation]") {
   CHECK(late.exponent == Approx(0.25).epsilon(1e-12));
   CHECK(obs.fit_length(36.0).points == 1);
   CHECK(obs.fit_length(36.0).exponent == 0.0);  // too few points: no fit
+}
+
+TEST_CASE("segregation: a checkpoint written with other options is refused", "[segregation][checkpoint]") {
+  const SystemParams p = edmd::test::small_paper_bilayer();
+  Simulation sim(p);
+  SegregationObserver obs(p, options(19));
+  sim.add_observer(&obs);
+  sim.run_until(2.5);
+  REQUIRE(obs.samples().size() == 3);
+  std::stringstream buf;
+  obs.save(buf);
+  const std::string bytes = buf.str();
+  auto refused = [&](const SegregationOptions& o, const std::string& names) {
+    SegregationObserver copy(p, o);
+    std::stringstream in(bytes);
+    try {
+      copy.load(in);
+      FAIL("loaded a checkpoint written with other options");
+    } catch (const std::runtime_error& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).find(names) != std::string::npos);
+    }
+  };
+  SegregationOptions o = options(19);
+  o.relabellings = 29;
+  refused(o, "relabelled statistics");
+  o = options(19);
+  o.mobility_bins = 12;
+  refused(o, "mobility");
+  o = options(19);
+  o.interval = 0.5;
+  refused(o, "schedule");
+  SegregationObserver same(p, options(19));
+  std::stringstream in(bytes);
+  CHECK_NOTHROW(same.load(in));
 }

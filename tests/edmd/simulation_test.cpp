@@ -394,6 +394,37 @@ TEST_CASE("simulation: a checkpoint of another system is refused with a clear me
   CHECK_THROWS_AS(other.load(garbage), std::runtime_error);
 }
 
+TEST_CASE("simulation: a checkpoint of the same bead count but other parameters is refused", "[simulation][checkpoint]") {
+  const SystemParams p = small_paper_bilayer(10.0, 40);
+  std::stringstream checkpoint;
+  Simulation sim(p);
+  sim.run_until(0.05);
+  sim.synchronise();
+  sim.save(checkpoint);
+  const std::string bytes = checkpoint.str();
+  SECTION("the same parameters load") {
+    Simulation same(p);
+    std::stringstream in(bytes);
+    CHECK_NOTHROW(same.load(in));
+  }
+  SystemParams other = p;
+  bool changed = false;
+  SECTION("another drive amplitude") { other.drive.amplitude = 0.25, changed = true; }
+  SECTION("another restitution") { other.restitution.pair[0][1] = other.restitution.pair[1][0] = 0.6, changed = true; }
+  SECTION("another seed") { other.seed = p.seed + 1, changed = true; }
+  SECTION("another TC time") { other.tc = 2.0 * p.tc, changed = true; }
+  if (changed) {
+    Simulation wrong(other);
+    std::stringstream in(bytes);
+    try {
+      wrong.load(in);
+      FAIL("loaded a checkpoint written for other parameters");
+    } catch (const std::runtime_error& e) {
+      CHECK(std::string(e.what()).find("other parameters") != std::string::npos);
+    }
+  }
+}
+
 TEST_CASE("simulation: a truncated checkpoint fails cleanly", "[simulation][checkpoint]") {
   const SystemParams p = small_paper_bilayer(10.0, 40);
   std::stringstream full;

@@ -20,6 +20,10 @@ namespace syncseg::edmd::test {
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 inline constexpr double kRound = std::numeric_limits<double>::epsilon();
 
+/// Bytes before the first array of Simulation::save's layout (magic, version, parameters'
+/// fingerprint, bead count, epoch, clock, counters), for tests that edit checkpoints.
+inline constexpr std::size_t kCheckpointHeader = 4 + 4 + 8 + 8 + 8 + 8 + sizeof(Counters);
+
 /// One species with the same ε against the plates and against itself.
 inline core::RestitutionTable single_species(double eps) {
   core::RestitutionTable t;

@@ -78,12 +78,13 @@ void CollisionAngleObserver::save(std::ostream& out) const {
 }
 
 void CollisionAngleObserver::load(std::istream& in) {
-  for (std::size_t p = 0; p < counts_.size(); ++p) {
-    get_vec(in, counts_[p]);
-    get_vec(in, eff_sum_[p]);
-    get_vec(in, eff_n_[p]);
+  const std::size_t bins = std::size_t(options_.bins), pairs = counts_.size();
+  for (std::size_t p = 0; p < pairs; ++p) {
+    get_vec_sized(in, counts_[p], {bins}, "collision-angle histogram");
+    get_vec_sized(in, eff_sum_[p], {bins}, "effective-restitution sums");
+    get_vec_sized(in, eff_n_[p], {bins}, "effective-restitution counts");
   }
-  get_vec(in, angle_sum_);
+  get_vec_sized(in, angle_sum_, {pairs}, "collision-angle sums");
 }
 
 }  // namespace syncseg::edmd

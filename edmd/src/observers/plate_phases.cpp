@@ -24,7 +24,10 @@ void PlatePhaseObserver::save(std::ostream& out) const {
 }
 
 void PlatePhaseObserver::load(std::istream& in) {
-  for (auto& c : counts_) get_vec(in, c);
+  for (auto& c : counts_) {
+    const std::size_t bins = c.size();
+    get_vec_sized(in, c, {bins}, "plate-phase histogram");
+  }
 }
 
 }  // namespace syncseg::edmd

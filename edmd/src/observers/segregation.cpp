@@ -222,12 +222,15 @@ void SegregationObserver::save(std::ostream& out) const {
 void SegregationObserver::load(std::istream& in) {
   get(in, next_);
   get_vec(in, samples_);
-  get_vec(in, field_);
-  get_vec(in, last_relabelled_);
-  get_vec(in, mob_early_);
-  get_vec(in, mob_late_);
-  get_vec(in, mob_early_n_);
-  get_vec(in, mob_late_n_);
+  const std::size_t tiles = std::size_t(tiles_) * std::size_t(tiles_), bins = std::size_t(options_.mobility_bins);
+  get_vec_sized(in, field_, {tiles, 0}, "order-parameter field");
+  get_vec_sized(in, last_relabelled_, {std::size_t(options_.relabellings), 0}, "relabelled statistics");
+  get_vec_sized(in, mob_early_, {bins}, "early mobility sums");
+  get_vec_sized(in, mob_late_, {bins}, "late mobility sums");
+  get_vec_sized(in, mob_early_n_, {bins}, "early mobility counts");
+  get_vec_sized(in, mob_late_n_, {bins}, "late mobility counts");
+  if (next_ != options_.start + double(samples_.size()) * options_.interval)
+    throw std::runtime_error("checkpoint: segregation samples were taken on another schedule (start, interval)");
 }
 
 }  // namespace syncseg::edmd
