@@ -474,42 +474,37 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j) {
   // First gather the neighbours (walking the cell lists touches only the small link
   // arrays) and prefetch their records, so that the bead loads, which dominate, are all in
   // flight together instead of one after another.
+  // Two lists, one per bead, so that the evaluation loops test no membership bits.
   constexpr int kGather = 256;
-  std::uint32_t who[kGather];
-  std::uint8_t near[kGather];  // bit 0: a neighbour of a; bit 1: of b
-  int gathered = 0;
-  auto evaluate = [&](int upto) {
-    for (int m = 0; m < upto; ++m) {
-      const std::uint32_t k = who[m];
-      const Bead& q = beads_[k];
-      if ((near[m] & 1) && k != i) {
-        const double t = straight_pair_time(a, speed_a, q, L, gravity, cube);
-        if (t < best_a) best_a = t, partner_a = k;
-      }
-      if ((near[m] & 2) && k != j) {
-        const double t = straight_pair_time(b, speed_b, q, L, gravity, cube);
-        if (t < best_b) best_b = t, partner_b = k;
-      }
+  std::uint32_t near_a[kGather], near_b[kGather];
+  int count_a = 0, count_b = 0;
+  auto evaluate = [&] {
+    for (int m = 0; m < count_a; ++m) {
+      const double t = straight_pair_time(a, speed_a, beads_[near_a[m]], L, gravity, cube);
+      if (t < best_a) best_a = t, partner_a = near_a[m];
     }
+    for (int m = 0; m < count_b; ++m) {
+      const double t = straight_pair_time(b, speed_b, beads_[near_b[m]], L, gravity, cube);
+      if (t < best_b) best_b = t, partner_b = near_b[m];
+    }
+    count_a = count_b = 0;
   };
   // The union's cells: offsets from i's cell with a membership mask, tabulated once per
   // offset d of j's cell (27 in 3D, 9 in 2D).
   const auto& table = union_offsets_[std::size_t((d[2] + 1) * 9 + (d[1] + 1) * 3 + (d[0] + 1))];
   for (const UnionCell& u : table) {
-      const int c = g.index(g.wrap(ci[0] + u.dx), g.wrap(ci[1] + u.dy), g.dims == 3 ? g.wrap(ci[2] + u.dz) : 0);
-      const bool near_a = u.mask & 1, near_b = u.mask & 2;
-        for (std::int32_t kk = g.head[c]; kk >= 0; kk = g.next[kk]) {
-          if (gathered == kGather) {
-            evaluate(gathered);
-            gathered = 0;
-          }
-          __builtin_prefetch(&beads_[std::size_t(kk)]);
-          who[gathered] = std::uint32_t(kk);
-          near[gathered] = std::uint8_t((near_a ? 1 : 0) | (near_b ? 2 : 0));
-          ++gathered;
-        }
-      }
-  evaluate(gathered);
+    const int c = g.index(g.wrap(ci[0] + u.dx), g.wrap(ci[1] + u.dy), g.dims == 3 ? g.wrap(ci[2] + u.dz) : 0);
+    for (std::int32_t kk = g.head[c]; kk >= 0; kk = g.next[kk]) {
+      if (count_a == kGather || count_b == kGather) evaluate();
+      const std::uint32_t k = std::uint32_t(kk);
+      __builtin_prefetch(&beads_[k]);
+      near_a[count_a] = k;
+      count_a += (u.mask & 1) && k != i;
+      near_b[count_b] = k;
+      count_b += (u.mask & 2) && k != j;
+    }
+  }
+  evaluate();
   pa.pair = best_a;
   pa.partner = partner_a;
   if (partner_a != kNoPartner) pa.partner_counter = counter_[partner_a];
