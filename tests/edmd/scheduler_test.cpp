@@ -1,11 +1,14 @@
-// The event queue: an indexed 4-ary min-heap with ties broken by bead index. Compared
-// with a brute-force minimum over random updates.
+// The event queue: a calendar of buckets in front of an indexed 4-ary min-heap, ties
+// broken by bead index. Compared with a brute-force minimum over random updates, and with
+// an ordered set over long event-loop-like runs that exhaust and rebuild the calendar.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "syncseg/edmd/scheduler.hpp"
@@ -109,4 +112,59 @@ TEST_CASE("scheduler: shift moves every key and keeps the order", "[scheduler]")
   CHECK(q.top_time() == 0.5);
   q.set(1, 5.0);
   CHECK(q.top() == 2);
+}
+
+TEST_CASE("scheduler: an event loop's pattern of updates, through rebuilds and shifts", "[scheduler]") {
+  // Pop the earliest key and move it into the future (sometimes to infinity, sometimes to
+  // the same time as another key); update random other keys too; shift the clock now and
+  // then. Time runs far past every calendar horizon, so buckets run out and are rebuilt.
+  const std::size_t n = GENERATE(3u, 100u, 5000u);
+  std::mt19937_64 rng(n + 11);
+  std::exponential_distribution<double> lead(10.0);
+  std::uniform_int_distribution<std::uint32_t> bead(0, std::uint32_t(n - 1));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Scheduler q;
+  q.reset(n);
+  std::vector<double> t(n);
+  std::set<std::pair<double, std::uint32_t>> reference;
+  auto assign = [&](std::uint32_t i, double v) {
+    reference.erase({t[i], i});
+    t[i] = v;
+    reference.insert({v, i});
+    q.set(i, v);
+  };
+  for (std::uint32_t i = 0; i < n; ++i) {
+    t[i] = kInf;
+    reference.insert({kInf, i});
+  }
+  for (std::uint32_t i = 0; i < n; ++i) assign(i, lead(rng));
+  double last = -kInf;
+  for (int step = 0; step < 100000; ++step) {
+    const auto [tt, ti] = *reference.begin();
+    INFO("step " << step);
+    REQUIRE(q.top_time() == tt);
+    REQUIRE(q.top() == ti);
+    REQUIRE(tt >= last);  // popped in order
+    last = tt;
+    if (tt == kInf) break;
+    const double u = unit(rng);
+    assign(ti, u < 0.01 ? kInf : (u < 0.05 ? t[bead(rng)] : tt + lead(rng)));
+    if (u > 0.7) {
+      const std::uint32_t other = bead(rng);
+      if (t[other] != kInf) assign(other, tt + lead(rng));
+    }
+    if (step % 5000 == 4999) {  // the simulation's rebase
+      const double dt = std::floor(tt);
+      q.shift(dt);
+      std::set<std::pair<double, std::uint32_t>> shifted;
+      for (std::uint32_t i = 0; i < n; ++i) shifted.insert({t[i] -= dt, i});
+      reference.swap(shifted);
+      last -= dt;
+    }
+    if (step % 997 == 0) {
+      const std::uint32_t i = bead(rng);
+      REQUIRE(q.time(i) == t[i]);
+    }
+  }
+  for (std::uint32_t i = 0; i < n; ++i) CHECK(q.time(i) == t[i]);
 }
