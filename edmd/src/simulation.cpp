@@ -54,7 +54,7 @@ constexpr double kProbeOverlap = 1e-10;
 constexpr std::int64_t kReorderRebases = 32;
 
 constexpr std::uint32_t kCheckpointMagic = 0x53594e43;  // "SYNC"
-constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the parameters' fingerprint
+constexpr std::uint32_t kCheckpointVersion = 3;  // 2: the parameters' fingerprint; 3: cell slots
 
 // FNV-1a over every parameter's bytes (doubles by bit pattern): a checkpoint remembers the
 // parameters it was written with, so one of another system with the same bead count (a
@@ -106,32 +106,100 @@ using QuietPolicy = boost::math::policies::policy<
 
 }  // namespace
 
-// The x-y (bilayer) or x-y-z (cube) cell grid, with intrusive doubly linked lists.
+// The x-y (bilayer) or x-y-z (cube) cell grid. Each cell holds its beads in kSlots fixed
+// slots (16 bytes) and a count: a scan copies the slots of every cell it needs without
+// branching on how many beads each holds (cells of the cube hold 0.5 on average, so
+// linked lists mispredict at almost every cell). Beads beyond a cell's slots (rare: a
+// cube cell of side ~1 holds at most 8 hard spheres, and 5 or more with probability
+// ~1e-4) wait in `spill`, and the cell's count carries a flag so that scans read them too.
 struct Simulation::Grid {
+  static constexpr int kSlots = 4;
+  static constexpr std::uint8_t kSpilled = 0x80;  // flag in count: the cell has beads in spill
+  static constexpr std::size_t kMaxSpillFast = 64;  // beyond this, scans take the general path
+  struct Spilled {
+    std::int32_t cell;
+    std::uint32_t bead;
+  };
   int dims = 2;
   int n = 3;           // cells per axis
   double size = 1.0;   // cell side
-  std::vector<std::int32_t> head;  // first bead of each cell, -1 if empty
-  std::vector<std::int32_t> next, prev;
-  std::vector<std::int32_t> coord;  // 3 per bead
+  std::vector<std::uint32_t> slots;  // kSlots per cell; the first in_slots(c) are cell c's beads
+  std::vector<std::uint8_t> count;   // beads in the slots, | kSpilled if more wait in spill
+  std::vector<Spilled> spill;        // beads of full cells
+  std::vector<std::int32_t> coord;   // 3 per bead
 
   int index(int cx, int cy, int cz) const noexcept { return (cz * n + cy) * n + cx; }
   std::size_t cell_count() const noexcept { return std::size_t(n) * n * (dims == 3 ? n : 1); }
   int cell_of(std::uint32_t i) const noexcept {
     return index(coord[3 * i], coord[3 * i + 1], dims == 3 ? coord[3 * i + 2] : 0);
   }
-  void insert(std::uint32_t i) {
-    const int c = cell_of(i);
-    prev[i] = -1;
-    next[i] = head[c];
-    if (head[c] >= 0) prev[head[c]] = std::int32_t(i);
-    head[c] = std::int32_t(i);
+  int in_slots(std::size_t c) const noexcept { return count[c] & ~kSpilled; }
+  void clear() {
+    std::fill(count.begin(), count.end(), std::uint8_t(0));
+    spill.clear();
+  }
+  /// False when the bead had to wait in spill.
+  bool insert(std::uint32_t i) {
+    const std::size_t c = std::size_t(cell_of(i));
+    const int m = in_slots(c);
+    if (m < kSlots) {
+      slots[c * kSlots + std::size_t(m)] = i;
+      ++count[c];
+      return true;
+    }
+    spill.push_back({std::int32_t(c), i});
+    count[c] |= kSpilled;
+    return false;
   }
   void remove(std::uint32_t i) {
-    const int c = cell_of(i);
-    if (prev[i] >= 0) next[prev[i]] = next[i];
-    else head[c] = next[i];
-    if (next[i] >= 0) prev[next[i]] = prev[i];
+    const std::size_t c = std::size_t(cell_of(i));
+    std::uint32_t* s = &slots[c * kSlots];
+    const int m = in_slots(c);
+    bool found = false;
+    for (int k = 0; k < m && !found; ++k) {
+      if (s[k] != i) continue;
+      found = true;
+      s[k] = s[m - 1];
+      --count[c];
+      if (count[c] & kSpilled)  // a waiting bead takes the slot
+        for (auto it = spill.begin(); it != spill.end(); ++it)
+          if (std::size_t(it->cell) == c) {
+            s[in_slots(c)] = it->bead;
+            ++count[c];
+            spill.erase(it);
+            break;
+          }
+    }
+    if (!found)
+      for (auto it = spill.begin(); it != spill.end(); ++it)
+        if (std::size_t(it->cell) == c && it->bead == i) {
+          spill.erase(it);
+          break;
+        }
+    if (count[c] & kSpilled) {
+      const bool more = std::any_of(spill.begin(), spill.end(), [c](const Spilled& x) { return std::size_t(x.cell) == c; });
+      if (!more) count[c] &= std::uint8_t(~kSpilled);
+    }
+  }
+  /// Copies cell c's beads to `out` (which must have room for kSlots plus every spilled
+  /// bead) and returns how many there are. The kSlots slots are copied whatever the count.
+  int gather(int c, std::uint32_t* out) const noexcept {
+    const std::size_t cell = std::size_t(c);
+    std::memcpy(out, &slots[cell * kSlots], sizeof(std::uint32_t) * kSlots);
+    int m = in_slots(cell);
+    if (count[cell] & kSpilled) [[unlikely]]
+      for (const Spilled& x : spill)
+        if (std::size_t(x.cell) == cell) out[m++] = x.bead;
+    return m;
+  }
+  template <class F>
+  void for_each_in(int c, F&& f) const {
+    const std::size_t cell = std::size_t(c);
+    const std::uint32_t* s = &slots[cell * kSlots];
+    for (int k = 0; k < in_slots(cell); ++k) f(s[k]);
+    if (count[cell] & kSpilled)
+      for (const Spilled& x : spill)
+        if (std::size_t(x.cell) == cell) f(x.bead);
   }
   int wrap(int c) const noexcept { return c < 0 ? c + n : (c >= n ? c - n : c); }
 };
@@ -145,6 +213,19 @@ std::string InvariantReport::report() const {
 }
 
 Simulation::Simulation(const SystemParams& params) : params_(params), geometry_(params.geometry), box_(params.box) {
+  set_up();
+  place_beads();
+  start();
+}
+
+Simulation::Simulation(const SystemParams& params, const std::vector<InitialBead>& beads)
+    : params_(params), geometry_(params.geometry), box_(params.box) {
+  set_up();
+  adopt(beads);
+  start();
+}
+
+void Simulation::set_up() {
   params_.validate();
   gravity_ = geometry_ == Geometry::Bilayer ? params_.gravity : 0.0;
   if (geometry_ == Geometry::Bilayer) {
@@ -166,11 +247,78 @@ Simulation::Simulation(const SystemParams& params) : params_(params), geometry_(
   for (std::size_t a = 0; a < n_species_; ++a)
     for (std::size_t b = 0; b < n_species_; ++b) pair_eps_[a * n_species_ + b] = params_.restitution.pair[a][b];
   rng_.seed(params_.seed);
-  place_beads();
+}
+
+void Simulation::start() {
   build_cells();
   queue_.reset(beads_.size());
   pending_.resize(beads_.size());
   reorder();
+}
+
+void Simulation::adopt(const std::vector<InitialBead>& given) {
+  auto refuse = [](std::size_t i, const std::string& why) {
+    throw std::invalid_argument("initial bead " + std::to_string(i) + ": " + why);
+  };
+  if (std::int64_t(given.size()) != params_.total())
+    throw std::invalid_argument("initial configuration: " + std::to_string(given.size()) + " beads, the parameters say " +
+                                std::to_string(params_.total()));
+  std::vector<std::int64_t> per_species(n_species_, 0);
+  const std::size_t n = given.size();
+  beads_.assign(n, Bead{});
+  counter_.assign(n, 0);
+  motion_.assign(n, Motion::Flying);
+  id_.resize(n);
+  std::iota(id_.begin(), id_.end(), 0u);
+  species_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const InitialBead& g = given[i];
+    for (const double v : {g.x, g.y, g.z, g.vx, g.vy, g.vz})
+      if (!std::isfinite(v)) refuse(i, "a position or velocity is not finite");
+    if (g.species >= n_species_) refuse(i, "species " + std::to_string(g.species) + " of " + std::to_string(n_species_));
+    ++per_species[g.species];
+    Bead& b = beads_[i];
+    b.x = g.x - box_ * std::floor(g.x / box_);
+    b.y = g.y - box_ * std::floor(g.y / box_);
+    b.z = geometry_ == Geometry::PeriodicCube ? g.z - box_ * std::floor(g.z / box_) : g.z;
+    if (geometry_ == Geometry::Bilayer && !(g.z >= 0.0 && g.z <= params_.room))
+      refuse(i, "z = " + std::to_string(g.z) + " is not between the plates, [0, H = " + std::to_string(params_.room) + "]");
+    b.vx = g.vx, b.vy = g.vy, b.vz = g.vz;
+    species_[i] = g.species;
+  }
+  for (std::size_t s = 0; s < n_species_; ++s)
+    if (per_species[s] != params_.counts[s])
+      throw std::invalid_argument("initial configuration: " + std::to_string(per_species[s]) + " beads of species " +
+                                  params_.restitution.species[s] + ", the parameters say " +
+                                  std::to_string(params_.counts[s]));
+  // No overlaps (by brute force over neighbouring cells, before the run's grid exists).
+  const int dims = geometry_ == Geometry::Bilayer ? 2 : 3;
+  const int cells = int(std::floor(box_));
+  const double side = box_ / cells;
+  std::vector<std::vector<std::uint32_t>> bins(std::size_t(std::pow(cells, dims)));
+  auto coord = [&](double x) { return std::clamp(int(std::floor(x / side)), 0, cells - 1); };
+  auto bin_of = [&](int cx, int cy, int cz) { return std::size_t((cz * cells + cy) * cells + cx); };
+  for (std::uint32_t i = 0; i < n; ++i)
+    bins[bin_of(coord(beads_[i].x), coord(beads_[i].y), dims == 3 ? coord(beads_[i].z) : 0)].push_back(i);
+  const int zr = dims == 3 ? 1 : 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Bead& a = beads_[i];
+    const int cx = coord(a.x), cy = coord(a.y), cz = dims == 3 ? coord(a.z) : 0;
+    for (int oz = -zr; oz <= zr; ++oz)
+      for (int oy = -1; oy <= 1; ++oy)
+        for (int ox = -1; ox <= 1; ++ox) {
+          auto w = [&](int c) { return (c + cells) % cells; };
+          for (const std::uint32_t j : bins[bin_of(w(cx + ox), w(cy + oy), dims == 3 ? w(cz + oz) : 0)]) {
+            if (j <= i) continue;
+            const Bead& b = beads_[j];
+            const double dx = minimum_image(b.x - a.x, box_), dy = minimum_image(b.y - a.y, box_);
+            const double dz = dims == 3 ? minimum_image(b.z - a.z, box_) : b.z - a.z;
+            if (dx * dx + dy * dy + dz * dz < 1.0)
+              refuse(i, "overlaps bead " + std::to_string(j) + " (centres " +
+                            std::to_string(std::sqrt(dx * dx + dy * dy + dz * dz)) + " apart, less than a diameter)");
+          }
+        }
+  }
 }
 
 Simulation::~Simulation() = default;
@@ -259,15 +407,15 @@ void Simulation::build_cells() {
   g.n = int(std::floor(box_));  // side >= 1 diameter: contacts only between neighbouring cells
   g.size = box_ / g.n;
   const std::size_t cells = g.cell_count();
-  g.head.assign(cells, -1);
-  g.next.assign(beads_.size(), -1);
-  g.prev.assign(beads_.size(), -1);
+  g.slots.assign(cells * Grid::kSlots, 0);
+  g.count.assign(cells, 0);
+  g.spill.clear();
   g.coord.assign(3 * beads_.size(), 0);
   for (std::uint32_t i = 0; i < beads_.size(); ++i) {
     Bead& b = beads_[i];
     const double pos[3] = {b.x, b.y, b.z};
     for (int a = 0; a < g.dims; ++a) g.coord[3 * i + a] = std::clamp(int(std::floor(pos[a] / g.size)), 0, g.n - 1);
-    g.insert(i);
+    if (!g.insert(i)) ++counters_.crowded;
   }
 }
 
@@ -305,8 +453,9 @@ void Simulation::reorder() {
   permute(species_, 1);
   permute(motion_, 1);
   permute(g.coord, 3);
-  std::fill(g.head.begin(), g.head.end(), -1);
-  for (std::size_t k = n; k-- > 0;) g.insert(std::uint32_t(k));
+  g.clear();
+  for (std::size_t k = 0; k < n; ++k)
+    if (!g.insert(std::uint32_t(k))) ++counters_.crowded;
   predict_everything();
 }
 
@@ -446,8 +595,8 @@ static inline double straight_pair_time(const Bead& a, double speed_a, const Bea
 void Simulation::predict_both(std::uint32_t i, std::uint32_t j) {
   // After a collision both beads need every pair prediction afresh; their neighbourhoods
   // overlap (adjacent cells), so one sweep over the union loads each neighbour once and
-  // serves both. Pairs with a riding bead take the general path.
-  if (riding_ != 0) {
+  // serves both. Pairs with a riding bead, and crowded cells, take the general path.
+  if (riding_ != 0 || grid_->spill.size() > Grid::kMaxSpillFast) {
     predict_all_of(i);
     predict_all_of(j);
     return;
@@ -471,40 +620,35 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j) {
     if (off < -1) off += g.n;
     d[ax] = std::clamp(off, -1, 1);  // colliding beads sit in the same or adjacent cells
   }
-  // First gather the neighbours (walking the cell lists touches only the small link
-  // arrays) and prefetch their records, so that the bead loads, which dominate, are all in
-  // flight together instead of one after another.
-  // Two lists, one per bead, so that the evaluation loops test no membership bits.
-  constexpr int kGather = 256;
-  std::uint32_t near_a[kGather], near_b[kGather];
+  // First gather the neighbours of each bead, copying whole cells (no branch on their
+  // counts), then prefetch the records, so that the bead loads are in flight together.
+  constexpr std::size_t kRoom = 54 * Grid::kSlots + Grid::kMaxSpillFast;  // 54: cells in the union
+  std::uint32_t near_a[kRoom], near_b[kRoom];
   int count_a = 0, count_b = 0;
-  auto evaluate = [&] {
-    for (int m = 0; m < count_a; ++m) {
-      const double t = straight_pair_time(a, speed_a, beads_[near_a[m]], L, gravity, cube);
-      if (t < best_a) best_a = t, partner_a = near_a[m];
-    }
-    for (int m = 0; m < count_b; ++m) {
-      const double t = straight_pair_time(b, speed_b, beads_[near_b[m]], L, gravity, cube);
-      if (t < best_b) best_b = t, partner_b = near_b[m];
-    }
-    count_a = count_b = 0;
-  };
   // The union's cells: offsets from i's cell with a membership mask, tabulated once per
   // offset d of j's cell (27 in 3D, 9 in 2D).
   const auto& table = union_offsets_[std::size_t((d[2] + 1) * 9 + (d[1] + 1) * 3 + (d[0] + 1))];
   for (const UnionCell& u : table) {
     const int c = g.index(g.wrap(ci[0] + u.dx), g.wrap(ci[1] + u.dy), g.dims == 3 ? g.wrap(ci[2] + u.dz) : 0);
-    for (std::int32_t kk = g.head[c]; kk >= 0; kk = g.next[kk]) {
-      if (count_a == kGather || count_b == kGather) evaluate();
-      const std::uint32_t k = std::uint32_t(kk);
-      __builtin_prefetch(&beads_[k]);
-      near_a[count_a] = k;
-      count_a += (u.mask & 1) && k != i;
-      near_b[count_b] = k;
-      count_b += (u.mask & 2) && k != j;
-    }
+    const int m = g.gather(c, near_a + count_a);
+    std::memcpy(near_b + count_b, near_a + count_a, sizeof(std::uint32_t) * std::size_t(std::max(m, Grid::kSlots)));
+    count_a += (u.mask & 1) ? m : 0;
+    count_b += (u.mask & 2) ? m : 0;
   }
-  evaluate();
+  for (int m = 0; m < count_a; ++m) __builtin_prefetch(&beads_[near_a[m]]);
+  for (int m = 0; m < count_b; ++m) __builtin_prefetch(&beads_[near_b[m]]);
+  for (int m = 0; m < count_a; ++m) {
+    const std::uint32_t k = near_a[m];
+    if (k == i) continue;
+    const double t = straight_pair_time(a, speed_a, beads_[k], L, gravity, cube);
+    if (t < best_a) best_a = t, partner_a = k;
+  }
+  for (int m = 0; m < count_b; ++m) {
+    const std::uint32_t k = near_b[m];
+    if (k == j) continue;
+    const double t = straight_pair_time(b, speed_b, beads_[k], L, gravity, cube);
+    if (t < best_b) best_b = t, partner_b = k;
+  }
   pa.pair = best_a;
   pa.partner = partner_a;
   if (partner_a != kNoPartner) pa.partner_counter = counter_[partner_a];
@@ -527,9 +671,8 @@ void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) co
   double best = p.pair;
   std::uint32_t partner = p.partner;
   const double speed_a = std::abs(a.vx) + std::abs(a.vy) + std::abs(a.vz);
-  for (std::int32_t jj = g.head[c]; jj >= 0; jj = g.next[jj]) {
-    const std::uint32_t j = std::uint32_t(jj);
-    if (j == i) continue;
+  g.for_each_in(c, [&](std::uint32_t j) {
+    if (j == i) return;
     double t;
     if (straight || (motion_[i] == Motion::Flying && motion_[j] == Motion::Flying)) {
       // Straight relative motion: bring j to i's time (now) and solve the quadratic.
@@ -542,14 +685,14 @@ void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) co
           best = again;
           partner = kNoPartner;
         }
-        continue;
+        return;
       }
     }
     if (t < best) {
       best = t;
       partner = j;
     }
-  }
+  });
   p.pair = best;
   p.partner = partner;
   if (partner != kNoPartner) p.partner_counter = counter_[partner];
@@ -560,33 +703,28 @@ void Simulation::scan_cells(std::uint32_t i, const Bead& a, const int* cells, in
     for (int k = 0; k < count; ++k) scan_cell(i, a, cells[k], p);
     return;
   }
-  // Gather the neighbours first (walking the cell lists touches only the small link
-  // arrays) and prefetch their records, so that the bead loads are in flight together.
+  // Gather the neighbours first, copying whole cells (no branch on their counts), then
+  // prefetch their records, so that the bead loads are in flight together.
   const Grid& g = *grid_;
+  if (g.spill.size() > Grid::kMaxSpillFast) {  // crowded: the general path
+    for (int k = 0; k < count; ++k) scan_cell(i, a, cells[k], p);
+    return;
+  }
   const bool cube = geometry_ == Geometry::PeriodicCube;
   const double L = box_, gravity = gravity_;
   const double speed_a = std::abs(a.vx) + std::abs(a.vy) + std::abs(a.vz);
   double best = p.pair;
   std::uint32_t partner = p.partner;
-  constexpr int kGather = 128;
-  std::uint32_t who[kGather];
+  std::uint32_t who[27 * Grid::kSlots + Grid::kMaxSpillFast];
   int gathered = 0;
-  auto evaluate = [&] {
-    for (int m = 0; m < gathered; ++m) {
-      const std::uint32_t k = who[m];
-      const double t = straight_pair_time(a, speed_a, beads_[k], L, gravity, cube);
-      if (t < best) best = t, partner = k;
-    }
-    gathered = 0;
-  };
-  for (int c = 0; c < count; ++c)
-    for (std::int32_t kk = g.head[cells[c]]; kk >= 0; kk = g.next[kk]) {
-      if (std::uint32_t(kk) == i) continue;
-      if (gathered == kGather) evaluate();
-      __builtin_prefetch(&beads_[std::size_t(kk)]);
-      who[gathered++] = std::uint32_t(kk);
-    }
-  evaluate();
+  for (int c = 0; c < count; ++c) gathered += g.gather(cells[c], who + gathered);
+  for (int m = 0; m < gathered; ++m) __builtin_prefetch(&beads_[who[m]]);
+  for (int m = 0; m < gathered; ++m) {
+    const std::uint32_t k = who[m];
+    if (k == i) continue;
+    const double t = straight_pair_time(a, speed_a, beads_[k], L, gravity, cube);
+    if (t < best) best = t, partner = k;
+  }
   p.pair = best;
   p.partner = partner;
   if (partner != kNoPartner) p.partner_counter = counter_[partner];
@@ -798,7 +936,7 @@ void Simulation::cross_cell(std::uint32_t i) {
     c = g.n - 1;
     *pos += box_;
   }
-  g.insert(i);
+  if (!g.insert(i)) ++counters_.crowded;
   ++counters_.cell;
   // The trajectory is unchanged: the plate prediction stands, and so does the pair one if
   // its partner has not changed course; only the newly adjacent layer of cells is new.
@@ -948,8 +1086,8 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
       for (int oy = -1; oy <= 1; ++oy)
         for (int ox = -1; ox <= 1; ++ox) {
           const int c = g.index(g.wrap(cx + ox), g.wrap(cy + oy), g.dims == 3 ? g.wrap(cz + oz) : 0);
-          for (std::int32_t j = g.head[c]; j >= 0; j = g.next[j]) {
-            if (std::uint32_t(j) <= i) continue;
+          g.for_each_in(c, [&](std::uint32_t j) {
+            if (j <= i) return;
             const BeadView& a = views[i];
             const BeadView& b = views[j];
             const double dx = minimum_image(b.x - a.x, box_), dy = minimum_image(b.y - a.y, box_);
@@ -957,7 +1095,7 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
             const double overlap = 1.0 - std::sqrt(dx * dx + dy * dy + dz * dz);
             r.max_overlap = std::max(r.max_overlap, overlap);
             if (overlap > tolerance) ++r.overlaps;
-          }
+          });
         }
     if (geometry_ == Geometry::Bilayer) {
       const double phase = phase_at(now_);
@@ -987,7 +1125,8 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
 std::size_t Simulation::bytes() const noexcept {
   const std::size_t n = beads_.size();
   std::size_t total = n * (sizeof(Bead) + sizeof(std::uint32_t) * 2 + sizeof(std::uint8_t) + sizeof(Motion));
-  total += grid_->head.size() * sizeof(std::int32_t) + n * (2 + 3) * sizeof(std::int32_t);
+  total += grid_->slots.size() * sizeof(std::uint32_t) + grid_->count.size() + n * 3 * sizeof(std::int32_t) +
+           grid_->spill.capacity() * sizeof(Grid::Spilled);
   total += queue_.bytes();
   return total;
 }
@@ -999,6 +1138,7 @@ std::string Simulation::report() const {
       << " events (pair " << c.pair << ", bottom " << c.bottom << ", top " << c.top << ", cell " << c.cell
       << ", lift-off " << c.liftoff << ", recheck " << c.recheck << ", stale " << c.stale << "); TC acted on "
       << c.tc_pair << " pair and " << c.tc_plate << " plate collisions; " << c.ride_starts << " rides";
+  if (c.crowded) out << "; " << c.crowded << " entries into full cells";
   if (c.contact_failures) out << "; CONTACT SOLVER FAILURES " << c.contact_failures;
   return out.str();
 }
@@ -1018,10 +1158,10 @@ void Simulation::save(std::ostream& out) const {
   put_vec(out, species_);
   put_vec(out, motion_);
   put_vec(out, grid_->coord);
-  // Cell lists in order (their order decides ties between equal predictions).
-  put_vec(out, grid_->head);
-  put_vec(out, grid_->next);
-  put_vec(out, grid_->prev);
+  // Cell contents in order (their order decides ties between equal predictions).
+  put_vec(out, grid_->slots);
+  put_vec(out, grid_->count);
+  put_vec(out, grid_->spill);
   put_vec(out, pending_);
   std::ostringstream rng;
   rng << rng_;
@@ -1046,7 +1186,7 @@ void Simulation::load(std::istream& in) {
   if (written_for != fingerprint_of(params_))
     throw std::runtime_error("checkpoint: written for other parameters (drive, gap, box, restitution, species counts, "
                              "tc, roughness, seed or initial speed differ from the scene's)");
-  const std::size_t cells = grid_->head.size();
+  const std::size_t cells = grid_->count.size();
   get(in, epoch_);
   get(in, now_);
   get(in, counters_);
@@ -1057,27 +1197,40 @@ void Simulation::load(std::istream& in) {
   get_vec(in, motion_);
   riding_ = std::count_if(motion_.begin(), motion_.end(), [](Motion m) { return m != Motion::Flying; });
   get_vec(in, grid_->coord);
-  get_vec(in, grid_->head);
-  get_vec(in, grid_->next);
-  get_vec(in, grid_->prev);
+  get_vec(in, grid_->slots);
+  get_vec(in, grid_->count);
+  get_vec(in, grid_->spill);
   get_vec(in, pending_);
   // Every array must match the scene (or the run would read past their ends).
   const Grid& g = *grid_;
   if (beads_.size() != n || counter_.size() != n || id_.size() != n || species_.size() != n ||
-      motion_.size() != n || g.coord.size() != 3 * n || g.head.size() != cells || g.next.size() != n ||
-      g.prev.size() != n || pending_.size() != n)
+      motion_.size() != n || g.coord.size() != 3 * n || g.count.size() != cells ||
+      g.slots.size() != cells * Grid::kSlots || g.spill.size() > n || pending_.size() != n)
     throw std::runtime_error("checkpoint: corrupt (its arrays do not match the scene's " + std::to_string(n) +
                              " beads and " + std::to_string(cells) + " cells)");
-  auto link_ok = [n](std::int32_t k) { return k >= -1 && k < std::int64_t(n); };
   for (std::size_t i = 0; i < n; ++i) {
     bool ok = species_[i] < n_species_ && std::uint8_t(motion_[i]) <= std::uint8_t(Motion::RidingTop) &&
-              link_ok(g.next[i]) && link_ok(g.prev[i]) &&
               (pending_[i].partner == kNoPartner || pending_[i].partner < n);
     for (int a = 0; a < 3; ++a) ok = ok && g.coord[3 * i + a] >= 0 && g.coord[3 * i + a] < (a < g.dims ? g.n : 1);
     if (!ok) throw std::runtime_error("checkpoint: corrupt (bead " + std::to_string(i) + " does not fit the scene)");
   }
-  for (const std::int32_t k : g.head)
-    if (!link_ok(k)) throw std::runtime_error("checkpoint: corrupt cell lists");
+  // Every bead in exactly one cell, the one its coordinates name.
+  std::vector<std::uint8_t> seen(n, 0);
+  auto place = [&](std::size_t c, std::uint32_t k) {
+    if (k >= n || seen[k] || std::size_t(g.cell_of(k)) != c) throw std::runtime_error("checkpoint: corrupt cell lists");
+    seen[k] = 1;
+  };
+  for (std::size_t c = 0; c < cells; ++c) {
+    if (g.in_slots(c) > Grid::kSlots) throw std::runtime_error("checkpoint: corrupt cell lists");
+    for (int k = 0; k < g.in_slots(c); ++k) place(c, g.slots[c * Grid::kSlots + std::size_t(k)]);
+  }
+  for (const Grid::Spilled& x : g.spill) {
+    if (x.cell < 0 || std::size_t(x.cell) >= cells || g.count[std::size_t(x.cell)] != (Grid::kSlots | Grid::kSpilled))
+      throw std::runtime_error("checkpoint: corrupt cell lists");
+    place(std::size_t(x.cell), x.bead);
+  }
+  if (std::count(seen.begin(), seen.end(), std::uint8_t(1)) != std::ptrdiff_t(n))
+    throw std::runtime_error("checkpoint: corrupt cell lists");
   std::uint64_t len = 0;
   get(in, len);
   if (len > 1 << 20) throw std::runtime_error("checkpoint: corrupt generator state");

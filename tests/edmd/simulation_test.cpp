@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
+#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -450,5 +452,96 @@ TEST_CASE("simulation: a truncated checkpoint fails cleanly", "[simulation][chec
     std::stringstream part(obs_whole.substr(0, cut));
     Observed fresh(p);
     CHECK_THROWS_AS(fresh.load(part), std::runtime_error);
+  }
+}
+
+TEST_CASE("simulation: beads crowding into one cell beyond its slots stay exact", "[simulation]") {
+  // A cell holds four beads in fixed slots; more wait in a spill list that every scan
+  // reads too. Cube cells of side ~1 almost never need it, so make it happen: a box of 3
+  // cells of side 1.33 per axis, eight beads at the corners of a cube of side 1.05 inside
+  // the centre cell, and 19 more on the outer sites of a 3 x 3 x 3 lattice.
+  SystemParams p = elastic_cube(27, 0.25);
+  p.box = 3.99;
+  const double site[3] = {0.665, 1.995, 3.325}, inner[2] = {1.47, 2.52};
+  std::vector<InitialBead> beads;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> velocity(-1.0, 1.0);
+  auto add = [&](double x, double y, double z) {
+    beads.push_back({x, y, z, velocity(rng), velocity(rng), velocity(rng), 0});
+  };
+  for (const double z : inner)
+    for (const double y : inner)
+      for (const double x : inner) add(x, y, z);
+  for (int k = 0; k < 27 && beads.size() < 27; ++k)
+    if (k != 13) add(site[k % 3], site[(k / 3) % 3], site[k / 9]);
+  Simulation sim(p, beads);
+  REQUIRE(sim.counters().crowded >= 4);  // the centre cell's fifth to eighth beads
+  auto energy = [&] {
+    double e = 0.0;
+    for (std::uint32_t i = 0; i < sim.size(); ++i) {
+      const auto b = sim.bead(i);
+      e += 0.5 * (b.vx * b.vx + b.vy * b.vy + b.vz * b.vz);
+    }
+    return e;
+  };
+  const double e0 = energy();
+  for (int k = 1; k <= 20; ++k) {
+    REQUIRE(sim.run_until(0.2 * k) == RunStatus::Completed);
+    const InvariantReport r = sim.check_invariants();
+    INFO(sim.report() << "; " << r.report());
+    REQUIRE(r.ok());
+    // Overlaps by brute force over every pair: independent of the cells.
+    for (std::uint32_t i = 0; i < sim.size(); ++i)
+      for (std::uint32_t j = i + 1; j < sim.size(); ++j) {
+        const auto a = sim.bead(i), b = sim.bead(j);
+        auto image = [&](double d) { return d - p.box * std::round(d / p.box); };
+        const double dx = image(b.x - a.x), dy = image(b.y - a.y), dz = image(b.z - a.z);
+        REQUIRE(std::sqrt(dx * dx + dy * dy + dz * dz) > 1.0 - 1e-9);
+      }
+  }
+  INFO(sim.report());
+  CHECK(sim.counters().pair > 100);
+  CHECK(std::abs(energy() / e0 - 1.0) < 1e-12);  // elastic: energy to round-off
+}
+
+TEST_CASE("simulation: a given initial configuration is checked", "[simulation]") {
+  SystemParams p = elastic_cube(8, 0.1);
+  std::vector<InitialBead> beads;
+  for (int k = 0; k < 8; ++k) beads.push_back({1.5 * (k % 2), 1.5 * ((k / 2) % 2), 1.5 * (k / 4), 0.1, 0.2, 0.3, 0});
+  Simulation ok(p, beads);
+  CHECK(ok.size() == 8);
+  CHECK(ok.bead(3).x == beads[3].x);
+  CHECK(ok.bead(3).vz == 0.3);
+  auto refused = [&](std::vector<InitialBead> b, const std::string& says) {
+    try {
+      Simulation sim(p, b);
+      FAIL("accepted a bad configuration");
+    } catch (const std::invalid_argument& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).find(says) != std::string::npos);
+    }
+  };
+  auto overlapping = beads;
+  overlapping[5].x = overlapping[4].x + 0.5;
+  overlapping[5].y = overlapping[4].y;
+  overlapping[5].z = overlapping[4].z;
+  refused(overlapping, "overlaps bead 5");
+  auto too_few = beads;
+  too_few.pop_back();
+  refused(too_few, "7 beads");
+  auto bad_species = beads;
+  bad_species[2].species = 3;
+  refused(bad_species, "initial bead 2: species 3");
+  auto not_finite = beads;
+  not_finite[6].vy = std::numeric_limits<double>::quiet_NaN();
+  refused(not_finite, "initial bead 6");
+  SystemParams bilayer = small_paper_bilayer(10.0, 2);
+  refused({{1, 1, 0.2, 0, 0, 0, 0}, {5, 5, 0.7, 0, 0, 0, 1}}, "");  // cube params: 2 beads, not 8
+  std::vector<InitialBead> above = {{1, 1, 0.2, 0, 0, 0, 0}, {5, 5, 0.7, 0, 0, 0, 1}};
+  try {
+    Simulation sim(bilayer, above);
+    FAIL("accepted a bead above the top plate");
+  } catch (const std::invalid_argument& e) {
+    CHECK(std::string(e.what()).find("initial bead 1: z = 0.7") != std::string::npos);
   }
 }

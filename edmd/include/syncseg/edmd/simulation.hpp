@@ -100,6 +100,7 @@ struct Counters {
   std::int64_t tc_pair = 0, tc_plate = 0;  ///< TC model interventions
   std::int64_t ride_starts = 0;
   std::int64_t contact_failures = 0;  ///< core solver gave up (should stay 0)
+  std::int64_t crowded = 0;  ///< beads that entered a cell whose slots were full (a slower scan path)
   std::int64_t events() const noexcept { return pair + bottom + top + cell + liftoff + recheck + stale; }
   /// Collisions and impacts (what changes a velocity), the rate quoted in benchmarks.
   std::int64_t collisions() const noexcept { return pair + bottom + top; }
@@ -117,11 +118,23 @@ struct InvariantReport {
 
 enum class RunStatus : std::uint8_t { Completed, Failed };
 
+/// A bead of a given initial configuration (time 0): position, velocity, species index.
+struct InitialBead {
+  double x = 0, y = 0, z = 0;
+  double vx = 0, vy = 0, vz = 0;
+  std::uint8_t species = 0;
+};
+
 class Simulation {
  public:
   /// Validates the parameters, places the beads (seeded, well mixed, no overlaps) and
   /// predicts every event.
   explicit Simulation(const SystemParams& params);
+  /// Starts from the given configuration at t = 0 instead (ids in the given order). It
+  /// must match params.counts species by species, lie inside the box (and between the
+  /// plates at their t = 0 position, 0 <= z <= H), and hold no overlapping pair; else
+  /// std::invalid_argument names the first bead at fault.
+  Simulation(const SystemParams& params, const std::vector<InitialBead>& beads);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -183,7 +196,10 @@ class Simulation {
   };
   static constexpr std::uint32_t kNoPartner = 0xffffffffu;
 
+  void set_up();  // everything but the beads
   void place_beads();
+  void adopt(const std::vector<InitialBead>& beads);
+  void start();  // cells, queue and predictions for the placed beads
   void build_cells();
   void reorder();
   void advance(std::uint32_t i, double t) noexcept;  // free flight (or ride) of bead i to t
