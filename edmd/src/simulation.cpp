@@ -592,6 +592,18 @@ static inline double straight_pair_time(const Bead& a, double speed_a, const Bea
   return a.t + pair_collision_time(dx, dy, dz, b.vx - a.vx, b.vy - a.vy, bvz - a.vz, slop);
 }
 
+void Simulation::earliest_straight(const Bead& a, std::uint32_t self, const std::uint32_t* list, int count,
+                                   double& best, std::uint32_t& partner) const noexcept {
+  const bool cube = geometry_ == Geometry::PeriodicCube;
+  const double speed = std::abs(a.vx) + std::abs(a.vy) + std::abs(a.vz);
+  for (int m = 0; m < count; ++m) {
+    const std::uint32_t k = list[m];
+    if (k == self) continue;
+    const double t = straight_pair_time(a, speed, beads_[k], box_, gravity_, cube);
+    if (t < best) best = t, partner = k;
+  }
+}
+
 void Simulation::predict_both(std::uint32_t i, std::uint32_t j) {
   // After a collision both beads need every pair prediction afresh; their neighbourhoods
   // overlap (adjacent cells), so one sweep over the union loads each neighbour once and
@@ -606,10 +618,6 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j) {
   const Bead& b = beads_[j];
   Pending& pa = pending_[i];
   Pending& pb = pending_[j];
-  const bool cube = geometry_ == Geometry::PeriodicCube;
-  const double L = box_, gravity = gravity_;
-  const double speed_a = std::abs(a.vx) + std::abs(a.vy) + std::abs(a.vz);
-  const double speed_b = std::abs(b.vx) + std::abs(b.vy) + std::abs(b.vz);
   double best_a = kNever, best_b = kNever;
   std::uint32_t partner_a = kNoPartner, partner_b = kNoPartner;
   int ci[3] = {g.coord[3 * i], g.coord[3 * i + 1], g.coord[3 * i + 2]};
@@ -637,18 +645,8 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j) {
   }
   for (int m = 0; m < count_a; ++m) __builtin_prefetch(&beads_[near_a[m]]);
   for (int m = 0; m < count_b; ++m) __builtin_prefetch(&beads_[near_b[m]]);
-  for (int m = 0; m < count_a; ++m) {
-    const std::uint32_t k = near_a[m];
-    if (k == i) continue;
-    const double t = straight_pair_time(a, speed_a, beads_[k], L, gravity, cube);
-    if (t < best_a) best_a = t, partner_a = k;
-  }
-  for (int m = 0; m < count_b; ++m) {
-    const std::uint32_t k = near_b[m];
-    if (k == j) continue;
-    const double t = straight_pair_time(b, speed_b, beads_[k], L, gravity, cube);
-    if (t < best_b) best_b = t, partner_b = k;
-  }
+  earliest_straight(a, i, near_a, count_a, best_a, partner_a);
+  earliest_straight(b, j, near_b, count_b, best_b, partner_b);
   pa.pair = best_a;
   pa.partner = partner_a;
   if (partner_a != kNoPartner) pa.partner_counter = counter_[partner_a];
@@ -710,21 +708,13 @@ void Simulation::scan_cells(std::uint32_t i, const Bead& a, const int* cells, in
     for (int k = 0; k < count; ++k) scan_cell(i, a, cells[k], p);
     return;
   }
-  const bool cube = geometry_ == Geometry::PeriodicCube;
-  const double L = box_, gravity = gravity_;
-  const double speed_a = std::abs(a.vx) + std::abs(a.vy) + std::abs(a.vz);
   double best = p.pair;
   std::uint32_t partner = p.partner;
   std::uint32_t who[27 * Grid::kSlots + Grid::kMaxSpillFast];
   int gathered = 0;
   for (int c = 0; c < count; ++c) gathered += g.gather(cells[c], who + gathered);
   for (int m = 0; m < gathered; ++m) __builtin_prefetch(&beads_[who[m]]);
-  for (int m = 0; m < gathered; ++m) {
-    const std::uint32_t k = who[m];
-    if (k == i) continue;
-    const double t = straight_pair_time(a, speed_a, beads_[k], L, gravity, cube);
-    if (t < best) best = t, partner = k;
-  }
+  earliest_straight(a, i, who, gathered, best, partner);
   p.pair = best;
   p.partner = partner;
   if (partner != kNoPartner) p.partner_counter = counter_[partner];

@@ -211,6 +211,10 @@ class Simulation {
   void predict_pairs(std::uint32_t i, const Bead& self, Pending& p) const;
   void scan_cell(std::uint32_t i, const Bead& self, int cell, Pending& p) const;
   void scan_cells(std::uint32_t i, const Bead& self, const int* cells, int count, Pending& p) const;
+  // The earliest straight-line contact of bead `self` (state a) with the listed beads,
+  // if earlier than `best`.
+  void earliest_straight(const Bead& a, std::uint32_t self, const std::uint32_t* list, int count, double& best,
+                         std::uint32_t& partner) const noexcept;
   void predict_cell(std::uint32_t i, const Bead& self, Pending& p) const;
   void predict_wall(std::uint32_t i, const Bead& self, Pending& p) const;
   double riding_pair_time(const Bead& self, std::uint32_t i, std::uint32_t j, double& again) const;
