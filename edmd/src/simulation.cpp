@@ -183,6 +183,10 @@ struct Simulation::Grid {
   }
   /// Copies cell c's beads to `out` (which must have room for kSlots plus every spilled
   /// bead) and returns how many there are. The kSlots slots are copied whatever the count.
+  void prefetch(int c) const noexcept {
+    __builtin_prefetch(&slots[std::size_t(c) * kSlots]);
+    __builtin_prefetch(&count[std::size_t(c)]);
+  }
   int gather(int c, std::uint32_t* out) const noexcept {
     const std::size_t cell = std::size_t(c);
     std::memcpy(out, &slots[cell * kSlots], sizeof(std::uint32_t) * kSlots);
@@ -636,8 +640,17 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j) {
   // The union's cells: offsets from i's cell with a membership mask, tabulated once per
   // offset d of j's cell (27 in 3D, 9 in 2D).
   const auto& table = union_offsets_[std::size_t((d[2] + 1) * 9 + (d[1] + 1) * 3 + (d[0] + 1))];
+  // The cells' slots first, all in flight together (at N = 10^6 they miss the cache).
+  int cells[54];
+  int n_cells = 0;
   for (const UnionCell& u : table) {
     const int c = g.index(g.wrap(ci[0] + u.dx), g.wrap(ci[1] + u.dy), g.dims == 3 ? g.wrap(ci[2] + u.dz) : 0);
+    g.prefetch(c);
+    cells[n_cells++] = c;
+  }
+  for (int k = 0; k < n_cells; ++k) {
+    const UnionCell& u = table[std::size_t(k)];
+    const int c = cells[k];
     const int m = g.gather(c, near_a + count_a);
     std::memcpy(near_b + count_b, near_a + count_a, sizeof(std::uint32_t) * std::size_t(std::max(m, Grid::kSlots)));
     count_a += (u.mask & 1) ? m : 0;
@@ -712,6 +725,7 @@ void Simulation::scan_cells(std::uint32_t i, const Bead& a, const int* cells, in
   std::uint32_t partner = p.partner;
   std::uint32_t who[27 * Grid::kSlots + Grid::kMaxSpillFast];
   int gathered = 0;
+  for (int c = 0; c < count; ++c) g.prefetch(cells[c]);
   for (int c = 0; c < count; ++c) gathered += g.gather(cells[c], who + gathered);
   for (int m = 0; m < gathered; ++m) __builtin_prefetch(&beads_[who[m]]);
   earliest_straight(a, i, who, gathered, best, partner);
