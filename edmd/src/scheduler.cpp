@@ -16,6 +16,9 @@ constexpr double kHorizonLeads = 4.0;
 // A heap this large after as many updates as there are beads means the calendar no
 // longer fits the keys (or there is none yet): lay it out anew.
 constexpr std::size_t kLargeHeap = 64;
+// A bucket that once took a crowd of keys (beads in phase with the plates hit them together)
+// gives its memory back at the next layout if it holds more than this many entries' room.
+constexpr std::size_t kKeptCapacity = 4 * kKeysPerBucket;
 }  // namespace
 
 void Scheduler::reset(std::size_t beads) {
@@ -131,6 +134,10 @@ void Scheduler::rebuild() noexcept {
   }
   all.insert(all.end(), overflow_.begin(), overflow_.end());
   overflow_.clear();
+  for (auto& b : buckets_)
+    if (b.capacity() > kKeptCapacity) std::vector<Entry>().swap(b);
+  if (overflow_.capacity() > kKeptCapacity + all.size() / 8) std::vector<Entry>().swap(overflow_);
+  if (heap_.capacity() > kKeptCapacity + all.size() / 8) std::vector<Entry>().swap(heap_);
   updates_since_rebuild_ = 0;
   current_ = 0;
   buckets_in_use_ = 0;
