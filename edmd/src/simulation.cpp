@@ -219,14 +219,23 @@ std::string InvariantReport::report() const {
 Simulation::Simulation(const SystemParams& params) : params_(params), geometry_(params.geometry), box_(params.box) {
   set_up();
   place_beads();
-  start();
+  build_cells();
+  start_queue();
 }
 
 Simulation::Simulation(const SystemParams& params, const std::vector<InitialBead>& beads)
     : params_(params), geometry_(params.geometry), box_(params.box) {
   set_up();
   adopt(beads);
-  start();
+  build_cells();
+  std::vector<BeadView> views;
+  for (std::uint32_t i = 0; i < beads_.size(); ++i) views.push_back(bead(i));
+  for_each_near_pair(views, [](std::uint32_t i, std::uint32_t j, double distance) {
+    if (distance < 1.0)
+      throw std::invalid_argument("initial bead " + std::to_string(i) + ": overlaps bead " + std::to_string(j) +
+                                  " (centres " + std::to_string(distance) + " apart, less than a diameter)");
+  });
+  start_queue();
 }
 
 void Simulation::set_up() {
@@ -253,8 +262,7 @@ void Simulation::set_up() {
   rng_.seed(params_.seed);
 }
 
-void Simulation::start() {
-  build_cells();
+void Simulation::start_queue() {
   queue_.reset(beads_.size());
   pending_.resize(beads_.size());
   reorder();
@@ -295,34 +303,6 @@ void Simulation::adopt(const std::vector<InitialBead>& given) {
       throw std::invalid_argument("initial configuration: " + std::to_string(per_species[s]) + " beads of species " +
                                   params_.restitution.species[s] + ", the parameters say " +
                                   std::to_string(params_.counts[s]));
-  // No overlaps (by brute force over neighbouring cells, before the run's grid exists).
-  const int dims = geometry_ == Geometry::Bilayer ? 2 : 3;
-  const int cells = int(std::floor(box_));
-  const double side = box_ / cells;
-  std::vector<std::vector<std::uint32_t>> bins(std::size_t(std::pow(cells, dims)));
-  auto coord = [&](double x) { return std::clamp(int(std::floor(x / side)), 0, cells - 1); };
-  auto bin_of = [&](int cx, int cy, int cz) { return std::size_t((cz * cells + cy) * cells + cx); };
-  for (std::uint32_t i = 0; i < n; ++i)
-    bins[bin_of(coord(beads_[i].x), coord(beads_[i].y), dims == 3 ? coord(beads_[i].z) : 0)].push_back(i);
-  const int zr = dims == 3 ? 1 : 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const Bead& a = beads_[i];
-    const int cx = coord(a.x), cy = coord(a.y), cz = dims == 3 ? coord(a.z) : 0;
-    for (int oz = -zr; oz <= zr; ++oz)
-      for (int oy = -1; oy <= 1; ++oy)
-        for (int ox = -1; ox <= 1; ++ox) {
-          auto w = [&](int c) { return (c + cells) % cells; };
-          for (const std::uint32_t j : bins[bin_of(w(cx + ox), w(cy + oy), dims == 3 ? w(cz + oz) : 0)]) {
-            if (j <= i) continue;
-            const Bead& b = beads_[j];
-            const double dx = minimum_image(b.x - a.x, box_), dy = minimum_image(b.y - a.y, box_);
-            const double dz = dims == 3 ? minimum_image(b.z - a.z, box_) : b.z - a.z;
-            if (dx * dx + dy * dy + dz * dz < 1.0)
-              refuse(i, "overlaps bead " + std::to_string(j) + " (centres " +
-                            std::to_string(std::sqrt(dx * dx + dy * dy + dz * dz)) + " apart, less than a diameter)");
-          }
-        }
-  }
 }
 
 Simulation::~Simulation() = default;
@@ -1077,15 +1057,12 @@ RunStatus Simulation::run_until(double until) {
   }
 }
 
-InvariantReport Simulation::check_invariants(double tolerance) const {
-  InvariantReport r;
+template <class F>
+void Simulation::for_each_near_pair(const std::vector<BeadView>& views, F&& f) const {
   const Grid& g = *grid_;
-  std::vector<BeadView> views;
-  views.reserve(beads_.size());
-  for (std::uint32_t i = 0; i < beads_.size(); ++i) views.push_back(bead(i));
-  for (std::uint32_t i = 0; i < beads_.size(); ++i) {
+  const int zr = g.dims == 3 ? 1 : 0;
+  for (std::uint32_t i = 0; i < views.size(); ++i) {
     const int cx = g.coord[3 * i], cy = g.coord[3 * i + 1], cz = g.coord[3 * i + 2];
-    const int zr = g.dims == 3 ? 1 : 0;
     for (int oz = -zr; oz <= zr; ++oz)
       for (int oy = -1; oy <= 1; ++oy)
         for (int ox = -1; ox <= 1; ++ox) {
@@ -1096,11 +1073,23 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
             const BeadView& b = views[j];
             const double dx = minimum_image(b.x - a.x, box_), dy = minimum_image(b.y - a.y, box_);
             const double dz = geometry_ == Geometry::PeriodicCube ? minimum_image(b.z - a.z, box_) : b.z - a.z;
-            const double overlap = 1.0 - std::sqrt(dx * dx + dy * dy + dz * dz);
-            r.max_overlap = std::max(r.max_overlap, overlap);
-            if (overlap > tolerance) ++r.overlaps;
+            f(i, j, std::sqrt(dx * dx + dy * dy + dz * dz));
           });
         }
+  }
+}
+
+InvariantReport Simulation::check_invariants(double tolerance) const {
+  InvariantReport r;
+  std::vector<BeadView> views;
+  views.reserve(beads_.size());
+  for (std::uint32_t i = 0; i < beads_.size(); ++i) views.push_back(bead(i));
+  for_each_near_pair(views, [&](std::uint32_t, std::uint32_t, double distance) {
+    const double overlap = 1.0 - distance;
+    r.max_overlap = std::max(r.max_overlap, overlap);
+    if (overlap > tolerance) ++r.overlaps;
+  });
+  for (std::uint32_t i = 0; i < beads_.size(); ++i) {
     if (geometry_ == Geometry::Bilayer) {
       const double phase = phase_at(now_);
       const double below = plates_.contact_height(core::Plate::Bottom, phase) - views[i].z;

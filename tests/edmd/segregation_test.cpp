@@ -9,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <utility>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -322,4 +323,21 @@ TEST_CASE("segregation: a checkpoint written with other options is refused", "[s
   SegregationObserver same(p, options(19));
   std::stringstream in(bytes);
   CHECK_NOTHROW(same.load(in));
+}
+
+TEST_CASE("segregation: the power-law fit, from chosen exponents", "[segregation]") {
+  std::vector<std::pair<double, double>> points;
+  for (int k = 1; k <= 6; ++k) points.emplace_back(2.0 * k, 3.0 * std::pow(2.0 * k, 0.4));
+  points.emplace_back(0.0, 1.0);  // t = 0 and a non-finite L are skipped
+  points.emplace_back(5.0, std::numeric_limits<double>::quiet_NaN());
+  const PowerLawFit fit = fit_power_law(points);
+  CHECK(fit.points == 6);
+  CHECK(fit.exponent == Approx(0.4).epsilon(1e-12));
+  CHECK(fit.prefactor == Approx(3.0).epsilon(1e-12));
+  CHECK(fit.exponent_error < 1e-12);
+  // Every point at one time: no slope to fit, and no NaN.
+  const PowerLawFit flat = fit_power_law({{4.0, 1.0}, {4.0, 2.0}, {4.0, 3.0}});
+  CHECK(flat.points == 3);
+  CHECK(flat.exponent == 0.0);
+  CHECK(std::isfinite(flat.exponent_error));
 }

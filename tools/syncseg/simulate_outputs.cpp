@@ -44,28 +44,6 @@ MeanError mean_error(const std::vector<double>& values) {
   return m;
 }
 
-// log L = log a + b log t by least squares, with the standard error of b.
-edmd::PowerLawFit fit_power_law(const std::vector<std::pair<double, double>>& points) {
-  std::vector<double> x, y;
-  for (const auto& [t, l] : points)
-    if (t > 0.0 && l > 0.0 && std::isfinite(l)) x.push_back(std::log(t)), y.push_back(std::log(l));
-  edmd::PowerLawFit fit;
-  fit.points = int(x.size());
-  if (x.size() < 3) return fit;
-  const double n = double(x.size());
-  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n, my = std::accumulate(y.begin(), y.end(), 0.0) / n;
-  double sxx = 0, sxy = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) sxx += (x[k] - mx) * (x[k] - mx), sxy += (x[k] - mx) * (y[k] - my);
-  if (!(sxx > 0.0)) return fit;
-  fit.exponent = sxy / sxx;
-  const double intercept = my - fit.exponent * mx;
-  double rss = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) rss += std::pow(y[k] - (intercept + fit.exponent * x[k]), 2);
-  fit.exponent_error = std::sqrt(rss / (n - 2.0) / sxx);
-  fit.prefactor = std::exp(intercept);
-  return fit;
-}
-
 std::string pair_label(const SimulateScene& scene, std::size_t a, std::size_t b) {
   return scene.species_name(a) + "-" + scene.species_name(b);
 }
@@ -179,7 +157,7 @@ SegregationAggregate aggregate_segregation(const SimulateScene& scene, const Sim
   std::vector<std::pair<double, double>> mean_curve;
   for (const auto& p : agg.points)
     if (p.time >= from) mean_curve.emplace_back(p.time, p.length);
-  agg.mean_fit = fit_power_law(mean_curve);
+  agg.mean_fit = edmd::fit_power_law(mean_curve);
   const MeanError me = mean_error(exponents);
   agg.exponent_mean = me.mean, agg.exponent_error = me.error, agg.fitted_runs = me.n;
   const MeanError mr = mean_error(ratios);

@@ -154,13 +154,10 @@ void SegregationObserver::on_sample(const Simulation& sim) {
   next_ = options_.start + double(samples_.size()) * options_.interval;
 }
 
-PowerLawFit SegregationObserver::fit_length(double from) const {
+PowerLawFit fit_power_law(const std::vector<std::pair<double, double>>& points) {
   std::vector<double> x, y;
-  for (const auto& s : samples_)
-    if (s.time >= from && s.time > 0.0 && s.length > 0.0 && std::isfinite(s.length)) {
-      x.push_back(std::log(s.time));
-      y.push_back(std::log(s.length));
-    }
+  for (const auto& [t, l] : points)
+    if (t > 0.0 && l > 0.0 && std::isfinite(l)) x.push_back(std::log(t)), y.push_back(std::log(l));
   PowerLawFit fit;
   fit.points = int(x.size());
   if (x.size() < 3) return fit;
@@ -168,16 +165,21 @@ PowerLawFit SegregationObserver::fit_length(double from) const {
   const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n, my = std::accumulate(y.begin(), y.end(), 0.0) / n;
   double sxx = 0, sxy = 0;
   for (std::size_t k = 0; k < x.size(); ++k) sxx += (x[k] - mx) * (x[k] - mx), sxy += (x[k] - mx) * (y[k] - my);
+  if (!(sxx > 0.0)) return fit;
   fit.exponent = sxy / sxx;
   const double intercept = my - fit.exponent * mx;
   double rss = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    const double r = y[k] - (intercept + fit.exponent * x[k]);
-    rss += r * r;
-  }
+  for (std::size_t k = 0; k < x.size(); ++k) rss += std::pow(y[k] - (intercept + fit.exponent * x[k]), 2);
   fit.exponent_error = std::sqrt(rss / (n - 2.0) / sxx);
   fit.prefactor = std::exp(intercept);
   return fit;
+}
+
+PowerLawFit SegregationObserver::fit_length(double from) const {
+  std::vector<std::pair<double, double>> points;
+  for (const auto& s : samples_)
+    if (s.time >= from) points.emplace_back(s.time, s.length);
+  return fit_power_law(points);
 }
 
 Verdict SegregationObserver::verdict() const {

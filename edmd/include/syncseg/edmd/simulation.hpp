@@ -199,7 +199,10 @@ class Simulation {
   void set_up();  // everything but the beads
   void place_beads();
   void adopt(const std::vector<InitialBead>& beads);
-  void start();  // cells, queue and predictions for the placed beads
+  void start_queue();  // queue and predictions for the placed beads, once the cells are built
+  // f(i, j, distance) for every pair i < j in neighbouring cells (views: the beads at now).
+  template <class F>
+  void for_each_near_pair(const std::vector<BeadView>& views, F&& f) const;
   void build_cells();
   void reorder();
   void advance(std::uint32_t i, double t) noexcept;  // free flight (or ride) of bead i to t

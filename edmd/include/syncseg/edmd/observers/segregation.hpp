@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "syncseg/edmd/simulation.hpp"
@@ -47,6 +48,11 @@ struct PowerLawFit {
   double prefactor = 0.0;
   int points = 0;
 };
+
+/// log L = log a + b log t by least squares over the points (t, L) with t > 0 and finite
+/// L > 0, with the standard error of b; fewer than three such points (or all at one t)
+/// give no fit (exponent 0).
+PowerLawFit fit_power_law(const std::vector<std::pair<double, double>>& points);
 
 struct Verdict {
   bool segregated = false;
