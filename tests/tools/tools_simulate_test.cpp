@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -370,4 +371,23 @@ TEST_CASE("bench edmd runs in a tiny configuration and writes its CSV (and both 
   const Result bad = ws.run("bench edmd --sizes 5 -q");
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, StartsWith("--sizes: 5 is out of range"));
+}
+
+TEST_CASE("bench edmd measures the machine's random-read yardstick when the cube runs at 10^4 and above") {
+  const Workspace ws("bench_edmd_memory");
+  const Result r = ws.run("bench edmd --geometry cube --sizes 10000,12000 --repeats 1 --events 2000 --warmup-cube 0.05 "
+                          "--csv bench/edmd.csv -q");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("machine: an independent random 64-byte read costs "));
+  CHECK_THAT(r.out, Contains("(the N = 10^4 cube's state)"));
+  const std::string csv = read_all(ws.dir() / "bench" / "edmd.csv");
+  for (const char* key : {"# bench.random_read_ns_small = ", "# bench.random_read_ns_large = "}) {
+    const std::size_t at = csv.find(key);
+    INFO(key);
+    REQUIRE(at != std::string::npos);
+    const double ns = std::stod(csv.substr(at + std::strlen(key)));
+    CHECK(ns > 0.0);
+    CHECK(ns < 1e4);  // a read slower than 10 us would be a broken timer, not a slow memory
+  }
 }

@@ -10,6 +10,8 @@
 //  fixed number of events each; events/s (by type) and collisions/s (pair + plate:
 //  Counters::collisions(), cell crossings not counted) are medians over the segments.
 //  Memory: Simulation::bytes() per bead. `--fig5` also times the whole Fig. 5 run.
+//  The machine's yardstick for the drop with N: the cost of an independent random 64-byte
+//  read in a buffer the size of the cube's state at N = 10^4 and at the largest N.
 // Timings use std::chrono::steady_clock.
 
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include <memory>
 #include <numeric>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -220,6 +223,36 @@ Fig5Timing time_fig5(Progress& progress, double done_before) {
   return out;
 }
 
+// The cost (ns) of one random 64-byte read at full memory-level parallelism (the reads do
+// not depend on each other) in a buffer of at least `bytes`, rounded up to a power of two
+// of cache lines: what a simulation whose state has that size pays per cache line it must
+// fetch from wherever the state lives (cache or DRAM). Median of 3 timed passes of 2^22
+// reads, after one untimed pass.
+double random_read_ns(std::size_t bytes) {
+  constexpr std::size_t kLine = 64, kWordsPerLine = kLine / sizeof(std::uint64_t);
+  constexpr int kPasses = 64;  // of the 2^16 indices, each with another salt
+  std::size_t lines = 1;
+  while (lines * kLine < bytes) lines <<= 1;
+  std::vector<std::uint64_t> buffer(lines * kWordsPerLine, 1);
+  std::vector<std::uint32_t> index(1u << 16);
+  std::mt19937_64 rng(20261213);
+  for (auto& k : index) k = std::uint32_t(rng() & (lines - 1));
+  const std::uint64_t mask = lines - 1;
+  std::uint64_t sum = 0;
+  std::vector<double> ns;
+  for (int rep = 0; rep < 4; ++rep) {
+    const auto t0 = Clock::now();
+    for (int pass = 0; pass < kPasses; ++pass) {
+      const std::uint64_t salt = (std::uint64_t(pass) * 0x9e3779b97f4a7c15ull) & mask;
+      for (const std::uint32_t k : index) sum += buffer[((k ^ salt) & mask) * kWordsPerLine];
+    }
+    if (rep > 0) ns.push_back(seconds_since(t0) * 1e9 / (double(kPasses) * double(index.size())));
+  }
+  if (sum == 0) return kNaN;  // never: keeps the reads from being optimised away
+  std::sort(ns.begin(), ns.end());
+  return ns[ns.size() / 2];
+}
+
 std::string si(double x) {
   if (!std::isfinite(x)) return "-";
   if (x >= 1e6) return fmt::format("{:.3g}M", x / 1e6);
@@ -250,7 +283,27 @@ void print_table(const BenchEdmdFlags& flags, const std::vector<BenchRow>& rows)
              "segregation observers attached)\n");
 }
 
-void print_reference(const std::vector<BenchRow>& rows) {
+struct MemoryYardstick {
+  double small_bytes = 0, small_ns = kNaN;  // the N = 10^4 cube's state
+  double large_bytes = 0, large_ns = kNaN;  // the largest N's
+};
+
+// Random-read costs at the cube's state sizes of N = 10^4 and of the largest N measured.
+std::optional<MemoryYardstick> measure_memory(const std::vector<BenchRow>& rows) {
+  const BenchRow* lo = find_row(rows, "cube", 10000, false);
+  const BenchRow* hi = nullptr;
+  for (const auto& r : rows)
+    if (r.geometry == "cube" && !r.observers && r.beads > 10000 && (!hi || r.beads > hi->beads)) hi = &r;
+  if (!lo || !hi) return std::nullopt;
+  MemoryYardstick m;
+  m.small_bytes = lo->bytes_per_bead * double(lo->beads);
+  m.large_bytes = hi->bytes_per_bead * double(hi->beads);
+  m.small_ns = random_read_ns(std::size_t(m.small_bytes));
+  m.large_ns = random_read_ns(std::size_t(m.large_bytes));
+  return m;
+}
+
+void print_reference(const std::vector<BenchRow>& rows, const std::optional<MemoryYardstick>& memory) {
   fmt::print("\nreference points (elastic hard spheres, periodic cube, packing fraction 0.2618, collisions/s on one "
              "core):\n");
   fmt::print("  DynamO: 82.6k-98k at N = 32,000; 58k at N = 108,000\n");
@@ -281,11 +334,24 @@ void print_reference(const std::vector<BenchRow>& rows) {
                hi_n == 1000000 ? "10^6" : fmt::format("{}", hi_n), 100.0 * drop,
                hi_n == 1000000 ? fmt::format(" (target <= 25%: {})", drop <= 0.25 ? "met" : "NOT met")
                                : " (10^6 not measured: run without --quick for the target)");
+    if (geometry == "cube" && memory) {
+      // The drop in units of the machine's random reads: how many more cache lines per
+      // collision the large state's time would pay for, against what a 25 % drop allows.
+      const double extra_us = 1e6 / hi->collisions_rate - 1e6 / lo->collisions_rate;
+      const double allowed_us = 1e6 / (0.75 * lo->collisions_rate) - 1e6 / lo->collisions_rate;
+      const double per_line_us = (memory->large_ns - memory->small_ns) * 1e-3;
+      fmt::print("  machine: an independent random 64-byte read costs {:.2f} ns in {:.3g} MB (the N = 10^4 cube's "
+                 "state) and {:.2f} ns in {:.3g} MB (N = {}'s); N = {} takes {:.2f} us more per collision than 10^4 "
+                 "(the time of {:.0f} such extra reads); a 25% drop allows {:.2f} us ({:.0f} reads)\n",
+                 memory->small_ns, memory->small_bytes / 1e6, memory->large_ns, memory->large_bytes / 1e6, hi_n, hi_n,
+                 extra_us, extra_us / per_line_us, allowed_us, allowed_us / per_line_us);
+    }
   }
 }
 
 void write_csv(const std::filesystem::path& path, const BenchEdmdFlags& flags, const Invocation& invocation,
-               const std::vector<BenchRow>& rows, const std::optional<Fig5Timing>& fig5) {
+               const std::vector<BenchRow>& rows, const std::optional<Fig5Timing>& fig5,
+               const std::optional<MemoryYardstick>& memory) {
   std::filesystem::path dir = path.parent_path();
   OutputBatch batch(dir.empty() ? std::filesystem::path(".") : dir);
   Metadata metadata = run_metadata(invocation, "");
@@ -296,6 +362,14 @@ void write_csv(const std::filesystem::path& path, const BenchEdmdFlags& flags, c
   metadata.push_back({"bench.warmup_cube", format_number(flags.warmup_cube), "time units"});
   metadata.push_back({"bench.cube_packing_fraction", format_number(kPackingFraction), ""});
   if (fig5) metadata.push_back({"bench.fig5_seconds", format_number(fig5->seconds), "s (3136 beads, t = 0 to 90)"});
+  if (memory) {
+    metadata.push_back({"bench.random_read_ns_small", format_number(memory->small_ns),
+                        fmt::format("ns per independent random 64-byte read in {} bytes (the N = 10^4 cube's state)",
+                                    format_number(memory->small_bytes))});
+    metadata.push_back({"bench.random_read_ns_large", format_number(memory->large_ns),
+                        fmt::format("ns per independent random 64-byte read in {} bytes (the largest cube's state)",
+                                    format_number(memory->large_bytes))});
+  }
   metadata.push_back({"columns", "geometry: bilayer (the paper's state at its area density, L = 60 sqrt(N/3136)) or "
                                  "cube (elastic hard spheres, periodic); observers: off | on; rates per wall second "
                                  "of the median segment by collisions/s: events_rate, collisions_rate (pair + plate), "
@@ -349,8 +423,9 @@ void run_bench_edmd(BenchEdmdFlags flags, const Invocation& invocation) {
   if (flags.fig5) fig5 = time_fig5(progress, done);
   progress.finish();
 
+  const std::optional<MemoryYardstick> memory = measure_memory(rows);
   print_table(flags, rows);
-  print_reference(rows);
+  print_reference(rows, memory);
   if (fig5) {
     const auto& c = fig5->counters;
     fmt::print("\nFig. 5 run (3136 beads, L = 60, t = 0 to 90, snapshot and segregation observers): {} wall, {} "
@@ -358,7 +433,7 @@ void run_bench_edmd(BenchEdmdFlags flags, const Invocation& invocation) {
                format_duration(fig5->seconds), c.events(), double(c.events()) / fig5->seconds, c.collisions(),
                double(c.collisions()) / fig5->seconds, fig5->seconds <= 120.0 ? "met" : "NOT met", fig5->verdict);
   }
-  if (!flags.csv.empty()) write_csv(flags.csv, flags, invocation, rows, fig5);
+  if (!flags.csv.empty()) write_csv(flags.csv, flags, invocation, rows, fig5, memory);
 }
 
 }  // namespace
