@@ -53,6 +53,10 @@ constexpr double kProbeOverlap = 1e-10;
 // time units of the cube): they move a few cells in that time.
 constexpr std::int64_t kReorderRebases = 32;
 
+// The beads due next whose records process() prefetches (4: the heap root's children;
+// measured: 8 is no faster at N = 10^6, and prefetching their cells too is slower).
+constexpr std::size_t kPrefetchedNext = 4;
+
 constexpr std::uint32_t kCheckpointMagic = 0x53594e43;  // "SYNC"
 constexpr std::uint32_t kCheckpointVersion = 3;  // 2: the parameters' fingerprint; 3: cell slots
 
@@ -588,7 +592,30 @@ void Simulation::earliest_straight(const Bead& a, std::uint32_t self, const std:
   }
 }
 
-void Simulation::predict_both(std::uint32_t i, std::uint32_t j) {
+int Simulation::pair_cells(std::uint32_t i, std::uint32_t j, int* cells, const std::vector<UnionCell>*& table) const noexcept {
+  const Grid& g = *grid_;
+  const int ci[3] = {g.coord[3 * i], g.coord[3 * i + 1], g.coord[3 * i + 2]};
+  int d[3] = {0, 0, 0};
+  for (int ax = 0; ax < g.dims; ++ax) {
+    int off = g.coord[3 * j + ax] - ci[ax];
+    if (off > 1) off -= g.n;
+    if (off < -1) off += g.n;
+    d[ax] = std::clamp(off, -1, 1);  // colliding beads sit in the same or adjacent cells
+  }
+  // Offsets from i's cell with a membership mask, tabulated once per offset d of j's cell
+  // (27 in 3D, 9 in 2D).
+  table = &union_offsets_[std::size_t((d[2] + 1) * 9 + (d[1] + 1) * 3 + (d[0] + 1))];
+  int n = 0;
+  for (const UnionCell& u : *table) {
+    const int c = g.index(g.wrap(ci[0] + u.dx), g.wrap(ci[1] + u.dy), g.dims == 3 ? g.wrap(ci[2] + u.dz) : 0);
+    g.prefetch(c);  // all in flight together (at N = 10^6 they miss the cache)
+    cells[n++] = c;
+  }
+  return n;
+}
+
+void Simulation::predict_both(std::uint32_t i, std::uint32_t j, const int* cells, int n_cells,
+                              const std::vector<UnionCell>& table) {
   // After a collision both beads need every pair prediction afresh; their neighbourhoods
   // overlap (adjacent cells), so one sweep over the union loads each neighbour once and
   // serves both. Pairs with a riding bead, and crowded cells, take the general path.
@@ -604,30 +631,11 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j) {
   Pending& pb = pending_[j];
   double best_a = kNever, best_b = kNever;
   std::uint32_t partner_a = kNoPartner, partner_b = kNoPartner;
-  int ci[3] = {g.coord[3 * i], g.coord[3 * i + 1], g.coord[3 * i + 2]};
-  int d[3] = {0, 0, 0};
-  for (int ax = 0; ax < g.dims; ++ax) {
-    int off = g.coord[3 * j + ax] - ci[ax];
-    if (off > 1) off -= g.n;
-    if (off < -1) off += g.n;
-    d[ax] = std::clamp(off, -1, 1);  // colliding beads sit in the same or adjacent cells
-  }
-  // First gather the neighbours of each bead, copying whole cells (no branch on their
-  // counts), then prefetch the records, so that the bead loads are in flight together.
-  constexpr std::size_t kRoom = 54 * Grid::kSlots + Grid::kMaxSpillFast;  // 54: cells in the union
+  // Gather the neighbours of each bead, copying whole cells (no branch on their counts),
+  // then prefetch the records, so that the bead loads are in flight together.
+  constexpr std::size_t kRoom = kUnionCells * Grid::kSlots + Grid::kMaxSpillFast;
   std::uint32_t near_a[kRoom], near_b[kRoom];
   int count_a = 0, count_b = 0;
-  // The union's cells: offsets from i's cell with a membership mask, tabulated once per
-  // offset d of j's cell (27 in 3D, 9 in 2D).
-  const auto& table = union_offsets_[std::size_t((d[2] + 1) * 9 + (d[1] + 1) * 3 + (d[0] + 1))];
-  // The cells' slots first, all in flight together (at N = 10^6 they miss the cache).
-  int cells[54];
-  int n_cells = 0;
-  for (const UnionCell& u : table) {
-    const int c = g.index(g.wrap(ci[0] + u.dx), g.wrap(ci[1] + u.dy), g.dims == 3 ? g.wrap(ci[2] + u.dz) : 0);
-    g.prefetch(c);
-    cells[n_cells++] = c;
-  }
   for (int k = 0; k < n_cells; ++k) {
     const UnionCell& u = table[std::size_t(k)];
     const int c = cells[k];
@@ -800,6 +808,10 @@ void Simulation::predict_everything() {
 void Simulation::synchronise() { predict_everything(); }
 
 void Simulation::collide_pair(std::uint32_t i, std::uint32_t j) {
+  // The cells the new predictions scan: their slots load while the impact is computed.
+  int cells[kUnionCells];
+  const std::vector<UnionCell>* table = nullptr;
+  const int n_cells = pair_cells(i, j, cells, table);
   advance(i, now_);
   advance(j, now_);
   Bead& a = beads_[i];
@@ -847,7 +859,8 @@ void Simulation::collide_pair(std::uint32_t i, std::uint32_t j) {
     pc.tc_acted = tc;
     for (Observer* o : pair_observers_) o->on_pair(pc);
   }
-  predict_both(i, j);
+  queue_.prefetch_entry(j);  // j's old key is erased from its bucket after the scan
+  predict_both(i, j, cells, n_cells, *table);
 }
 
 void Simulation::impact_plate(std::uint32_t i, core::Plate plate) {
@@ -908,6 +921,23 @@ void Simulation::cross_cell(std::uint32_t i) {
   Grid& g = *grid_;
   Pending& p = pending_[i];
   const int axis = p.axis, dir = p.direction;
+  // The layer of cells that becomes adjacent, beyond the entered cell: its slots load
+  // while the bead moves between the cells' lists.
+  int entered[3] = {g.coord[3 * i], g.coord[3 * i + 1], g.coord[3 * i + 2]};
+  entered[axis] = g.wrap(entered[axis] + dir);
+  entered[axis] = g.wrap(entered[axis] + dir);  // one further: the new layer's coordinate
+  const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : (g.dims == 3 ? 2 : -1);
+  int layer[9];
+  int n = 0;
+  for (int du = -1; du <= 1; ++du) {
+    for (int dv = (v < 0 ? 0 : -1); dv <= (v < 0 ? 0 : 1); ++dv) {
+      int q[3] = {entered[0], entered[1], entered[2]};
+      q[u] = g.wrap(q[u] + du);
+      if (v >= 0) q[v] = g.wrap(q[v] + dv);
+      layer[n] = g.index(q[0], q[1], g.dims == 3 ? q[2] : 0);
+      g.prefetch(layer[n++]);
+    }
+  }
   g.remove(i);
   int& c = g.coord[3 * i + axis];
   c += dir;
@@ -925,24 +955,8 @@ void Simulation::cross_cell(std::uint32_t i) {
   // The trajectory is unchanged: the plate prediction stands, and so does the pair one if
   // its partner has not changed course; only the newly adjacent layer of cells is new.
   const bool pair_valid = p.partner != kNoPartner && counter_[p.partner] == p.partner_counter;
-  if (!pair_valid) {
-    predict_pairs(i, b, p);
-  } else {
-    int o[3] = {g.coord[3 * i], g.coord[3 * i + 1], g.coord[3 * i + 2]};
-    o[axis] = g.wrap(o[axis] + dir);
-    const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : (g.dims == 3 ? 2 : -1);
-    int cells[9];
-    int n = 0;
-    for (int du = -1; du <= 1; ++du) {
-      for (int dv = (v < 0 ? 0 : -1); dv <= (v < 0 ? 0 : 1); ++dv) {
-        int q[3] = {o[0], o[1], o[2]};
-        q[u] = g.wrap(q[u] + du);
-        if (v >= 0) q[v] = g.wrap(q[v] + dv);
-        cells[n++] = g.index(q[0], q[1], g.dims == 3 ? q[2] : 0);
-      }
-    }
-    scan_cells(i, b, cells, n, p);
-  }
+  if (!pair_valid) predict_pairs(i, b, p);
+  else scan_cells(i, b, layer, n, p);
   predict_cell(i, b, p);
   schedule(i);
 }
@@ -967,7 +981,25 @@ void Simulation::lift_off(std::uint32_t i) {
   predict_all_of(i);
 }
 
+void Simulation::prefetch_bead(std::uint32_t i) const noexcept {
+  __builtin_prefetch(&beads_[i]);
+  __builtin_prefetch(&pending_[i]);
+  __builtin_prefetch(&counter_[i]);
+  __builtin_prefetch(&grid_->coord[3 * std::size_t(i)]);
+  __builtin_prefetch(&species_[i]);
+  __builtin_prefetch(&motion_[i]);
+  queue_.prefetch(i);
+}
+
 void Simulation::process(std::uint32_t i) {
+  // At N >~ 10^5 each of a bead's arrays misses the cache: ask for all of them at once, and
+  // for the partner's as soon as it is known, instead of one after another as they are used;
+  // and for those of the beads due next (the root's children in the queue's heap: one of
+  // them is next unless this event schedules an earlier one), whose events then start warm.
+  prefetch_bead(i);
+  std::uint32_t next[kPrefetchedNext];
+  const std::size_t n_next = queue_.upcoming(next, kPrefetchedNext);
+  for (std::size_t k = 0; k < n_next; ++k) prefetch_bead(next[k]);
   const double t = queue_.top_time();
   now_ = std::max(now_, t);  // time never runs backwards
   Pending& p = pending_[i];
@@ -978,6 +1010,7 @@ void Simulation::process(std::uint32_t i) {
       schedule(i);
       return;
     }
+    prefetch_bead(p.partner);
     if (counter_[p.partner] != p.partner_counter) {
       ++counters_.stale;
       predict_pairs(i, at_now(i), p);

@@ -29,6 +29,25 @@ class Scheduler {
   std::uint32_t top() const noexcept;
   double top_time() const noexcept;
   double time(std::uint32_t i) const noexcept;
+  /// Up to `max` beads whose keys come soon after the top's (the heap's entries after its
+  /// root, all in the current bucket; not in order), for prefetching their data.
+  std::size_t upcoming(std::uint32_t* out, std::size_t max) const noexcept {
+    std::size_t n = 0;
+    for (std::size_t k = 1; k < heap_.size() && n < max; ++k) out[n++] = heap_[k].bead;
+    return n;
+  }
+  /// Start loading bead i's place in the queue, which its next set() reads.
+  void prefetch(std::uint32_t i) const noexcept { __builtin_prefetch(&place_[i]); }
+  /// Then (once the place has loaded) its entry in a bucket and the bucket's last entry,
+  /// which set() moves into the hole.
+  void prefetch_entry(std::uint32_t i) const noexcept {
+    const Place p = place_[i];
+    if (p.bin >= buckets_.size()) return;  // the heap, the overflow, the never array
+    const std::vector<Entry>& b = buckets_[p.bin];
+    if (p.pos >= b.size()) return;
+    __builtin_prefetch(&b[p.pos]);
+    __builtin_prefetch(&b.back());
+  }
   std::size_t size() const noexcept { return place_.size(); }
   /// Shift every key by -dt (the simulation clock's rebase); the order is unchanged.
   void shift(double dt) noexcept;

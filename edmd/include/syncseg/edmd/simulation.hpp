@@ -180,6 +180,10 @@ class Simulation {
 
  private:
   struct Grid;
+  struct UnionCell {
+    std::int8_t dx, dy, dz;
+    std::uint8_t mask;  // bit 0: in the first bead's neighbourhood, bit 1: in the second's
+  };
   /// A bead's pending events by kind; its queue key is the earliest of the three. Kept
   /// apart so that an event re-predicts only what it changed: a cell crossing keeps the
   /// plate prediction (the trajectory is the same) and scans only the newly adjacent cells.
@@ -222,10 +226,16 @@ class Simulation {
   void predict_wall(std::uint32_t i, const Bead& self, Pending& p) const;
   double riding_pair_time(const Bead& self, std::uint32_t i, std::uint32_t j, double& again) const;
   void predict_all_of(std::uint32_t i);  // all three kinds, then schedule
-  void predict_both(std::uint32_t i, std::uint32_t j);  // the same for two beads that just collided
+  // The cells of the union of i's and j's neighbourhoods (at most kUnionCells), their slots
+  // prefetched; `table` tells each one's membership.
+  static constexpr int kUnionCells = 54;
+  int pair_cells(std::uint32_t i, std::uint32_t j, int* cells, const std::vector<UnionCell>*& table) const noexcept;
+  // predict_all_of() for two beads that just collided, scanning the union's cells once.
+  void predict_both(std::uint32_t i, std::uint32_t j, const int* cells, int n_cells, const std::vector<UnionCell>& table);
   void schedule(std::uint32_t i) noexcept;
   void predict_everything();
 
+  void prefetch_bead(std::uint32_t i) const noexcept;  // start loading every array's entry of bead i
   void process(std::uint32_t i);
   void collide_pair(std::uint32_t i, std::uint32_t j);
   void impact_plate(std::uint32_t i, core::Plate plate);
@@ -255,10 +265,6 @@ class Simulation {
   std::size_t n_species_ = 0;
 
   std::unique_ptr<Grid> grid_;
-  struct UnionCell {
-    std::int8_t dx, dy, dz;
-    std::uint8_t mask;  // bit 0: in the first bead's neighbourhood, bit 1: in the second's
-  };
   std::vector<std::vector<UnionCell>> union_offsets_;  // by the partner's cell offset
   Scheduler queue_;
   std::unique_ptr<core::ContactSolver> contact_;
