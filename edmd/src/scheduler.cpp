@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace syncseg::edmd {
 namespace {
@@ -42,10 +43,14 @@ std::uint32_t Scheduler::bin_of(double time) const noexcept {
   return std::uint32_t(x);
 }
 
-std::vector<Scheduler::Entry>& Scheduler::bin(std::uint32_t b) noexcept {
+const std::vector<Scheduler::Entry>& Scheduler::bin(std::uint32_t b) const noexcept {
   if (b == kOverflow) return overflow_;
   if (b == kNeverBin) return never_;
   return buckets_[b];
+}
+
+std::vector<Scheduler::Entry>& Scheduler::bin(std::uint32_t b) noexcept {
+  return const_cast<std::vector<Entry>&>(std::as_const(*this).bin(b));
 }
 
 void Scheduler::bin_push(std::uint32_t b, Entry e) noexcept {
@@ -95,10 +100,7 @@ double Scheduler::top_time() const noexcept { return heap_.empty() ? kInfinity :
 
 double Scheduler::time(std::uint32_t i) const noexcept {
   const Place p = place_[i];
-  if (p.bin == kHeap) return heap_[p.pos].time;
-  if (p.bin == kOverflow) return overflow_[p.pos].time;
-  if (p.bin == kNeverBin) return never_[p.pos].time;
-  return buckets_[p.bin][p.pos].time;
+  return p.bin == kHeap ? heap_[p.pos].time : bin(p.bin)[p.pos].time;
 }
 
 void Scheduler::shift(double dt) noexcept {

@@ -9,8 +9,8 @@
 #include <numbers>
 #include <numeric>
 #include <ostream>
-#include <sstream>
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
@@ -185,12 +185,12 @@ struct Simulation::Grid {
       if (!more) count[c] &= std::uint8_t(~kSpilled);
     }
   }
-  /// Copies cell c's beads to `out` (which must have room for kSlots plus every spilled
-  /// bead) and returns how many there are. The kSlots slots are copied whatever the count.
   void prefetch(int c) const noexcept {
     __builtin_prefetch(&slots[std::size_t(c) * kSlots]);
     __builtin_prefetch(&count[std::size_t(c)]);
   }
+  /// Copies cell c's beads to `out` (which must have room for kSlots plus every spilled
+  /// bead) and returns how many there are. The kSlots slots are copied whatever the count.
   int gather(int c, std::uint32_t* out) const noexcept {
     const std::size_t cell = std::size_t(c);
     std::memcpy(out, &slots[cell * kSlots], sizeof(std::uint32_t) * kSlots);
@@ -614,16 +614,21 @@ int Simulation::pair_cells(std::uint32_t i, std::uint32_t j, int* cells, const s
   return n;
 }
 
-void Simulation::predict_both(std::uint32_t i, std::uint32_t j, const int* cells, int n_cells,
-                              const std::vector<UnionCell>& table) {
+bool Simulation::gathered_scans() const noexcept {
+  return riding_ == 0 && grid_->spill.size() <= Grid::kMaxSpillFast;
+}
+
+void Simulation::predict_both(std::uint32_t i, std::uint32_t j, int* cells, int n_cells,
+                              const std::vector<UnionCell>* table) {
   // After a collision both beads need every pair prediction afresh; their neighbourhoods
   // overlap (adjacent cells), so one sweep over the union loads each neighbour once and
-  // serves both. Pairs with a riding bead, and crowded cells, take the general path.
-  if (riding_ != 0 || grid_->spill.size() > Grid::kMaxSpillFast) {
+  // serves both.
+  if (!gathered_scans()) {
     predict_all_of(i);
     predict_all_of(j);
     return;
   }
+  if (!table) n_cells = pair_cells(i, j, cells, table);  // the collision let the last riding bead fly
   const Grid& g = *grid_;
   const Bead& a = beads_[i];
   const Bead& b = beads_[j];
@@ -637,7 +642,7 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j, const int* cells
   std::uint32_t near_a[kRoom], near_b[kRoom];
   int count_a = 0, count_b = 0;
   for (int k = 0; k < n_cells; ++k) {
-    const UnionCell& u = table[std::size_t(k)];
+    const UnionCell& u = (*table)[std::size_t(k)];
     const int c = cells[k];
     const int m = g.gather(c, near_a + count_a);
     std::memcpy(near_b + count_b, near_a + count_a, sizeof(std::uint32_t) * std::size_t(std::max(m, Grid::kSlots)));
@@ -698,17 +703,13 @@ void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) co
 }
 
 void Simulation::scan_cells(std::uint32_t i, const Bead& a, const int* cells, int count, Pending& p) const {
-  if (riding_ != 0) {  // pairs with a riding bead take the general path
+  if (!gathered_scans()) {
     for (int k = 0; k < count; ++k) scan_cell(i, a, cells[k], p);
     return;
   }
   // Gather the neighbours first, copying whole cells (no branch on their counts), then
   // prefetch their records, so that the bead loads are in flight together.
   const Grid& g = *grid_;
-  if (g.spill.size() > Grid::kMaxSpillFast) {  // crowded: the general path
-    for (int k = 0; k < count; ++k) scan_cell(i, a, cells[k], p);
-    return;
-  }
   double best = p.pair;
   std::uint32_t partner = p.partner;
   std::uint32_t who[27 * Grid::kSlots + Grid::kMaxSpillFast];
@@ -811,7 +812,8 @@ void Simulation::collide_pair(std::uint32_t i, std::uint32_t j) {
   // The cells the new predictions scan: their slots load while the impact is computed.
   int cells[kUnionCells];
   const std::vector<UnionCell>* table = nullptr;
-  const int n_cells = pair_cells(i, j, cells, table);
+  int n_cells = 0;
+  if (gathered_scans()) n_cells = pair_cells(i, j, cells, table);
   advance(i, now_);
   advance(j, now_);
   Bead& a = beads_[i];
@@ -860,7 +862,7 @@ void Simulation::collide_pair(std::uint32_t i, std::uint32_t j) {
     for (Observer* o : pair_observers_) o->on_pair(pc);
   }
   queue_.prefetch_entry(j);  // j's old key is erased from its bucket after the scan
-  predict_both(i, j, cells, n_cells, *table);
+  predict_both(i, j, cells, n_cells, table);
 }
 
 void Simulation::impact_plate(std::uint32_t i, core::Plate plate) {

@@ -24,6 +24,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -283,6 +284,16 @@ void print_table(const BenchEdmdFlags& flags, const std::vector<BenchRow>& rows)
              "segregation observers attached)\n");
 }
 
+// The two ends of the scaling target's drop, observers off: N = 10^4 and N = 10^6, or the
+// largest N measured above 10^4 when 10^6 was not (--quick: 10^5). Null where not measured.
+std::pair<const BenchRow*, const BenchRow*> drop_ends(const std::vector<BenchRow>& rows, const std::string& geometry) {
+  const BenchRow* hi = find_row(rows, geometry, 1000000, false);
+  if (!hi)
+    for (const auto& r : rows)
+      if (r.geometry == geometry && !r.observers && r.beads > 10000 && (!hi || r.beads > hi->beads)) hi = &r;
+  return {find_row(rows, geometry, 10000, false), hi};
+}
+
 struct MemoryYardstick {
   double small_bytes = 0, small_ns = kNaN;  // the N = 10^4 cube's state
   double large_bytes = 0, large_ns = kNaN;  // the largest N's
@@ -290,10 +301,7 @@ struct MemoryYardstick {
 
 // Random-read costs at the cube's state sizes of N = 10^4 and of the largest N measured.
 std::optional<MemoryYardstick> measure_memory(const std::vector<BenchRow>& rows) {
-  const BenchRow* lo = find_row(rows, "cube", 10000, false);
-  const BenchRow* hi = nullptr;
-  for (const auto& r : rows)
-    if (r.geometry == "cube" && !r.observers && r.beads > 10000 && (!hi || r.beads > hi->beads)) hi = &r;
+  const auto [lo, hi] = drop_ends(rows, "cube");
   if (!lo || !hi) return std::nullopt;
   MemoryYardstick m;
   m.small_bytes = lo->bytes_per_bead * double(lo->beads);
@@ -319,16 +327,9 @@ void print_reference(const std::vector<BenchRow>& rows, const std::optional<Memo
     fmt::print("  here: {} at N = 108,000 = {:.2f}x Smallenburg, {:.1f}x DynamO\n", si(r->collisions_rate),
                r->collisions_rate / 176e3, r->collisions_rate / 58e3);
   for (const std::string geometry : {"cube", "bilayer"}) {
-    const BenchRow* lo = find_row(rows, geometry, 10000, false);
-    const BenchRow* hi = find_row(rows, geometry, 1000000, false);
-    std::int64_t hi_n = 1000000;
-    if (!hi) {
-      // The largest N measured above 10^4 (--quick: 10^5).
-      for (const auto& r : rows)
-        if (r.geometry == geometry && !r.observers && r.beads > 10000 && (!hi || r.beads > hi->beads)) hi = &r;
-      if (hi) hi_n = hi->beads;
-    }
+    const auto [lo, hi] = drop_ends(rows, geometry);
     if (!lo || !hi) continue;
+    const std::int64_t hi_n = hi->beads;
     const double drop = 1.0 - hi->collisions_rate / lo->collisions_rate;
     fmt::print("  {}: collisions/s drop from N = 10^4 to {}: {:.1f}%{}\n", geometry,
                hi_n == 1000000 ? "10^6" : fmt::format("{}", hi_n), 100.0 * drop,

@@ -74,7 +74,8 @@ class Scheduler {
     return a.time < b.time || (a.time == b.time && a.bead < b.bead);
   }
   std::uint32_t bin_of(double time) const noexcept;
-  std::vector<Entry>& bin(std::uint32_t b) noexcept;
+  std::vector<Entry>& bin(std::uint32_t b) noexcept;  // a bucket, the overflow or the never array
+  const std::vector<Entry>& bin(std::uint32_t b) const noexcept;
   void bin_push(std::uint32_t b, Entry e) noexcept;
   void bin_erase(std::uint32_t b, std::uint32_t pos) noexcept;
   void heap_push(Entry e) noexcept;

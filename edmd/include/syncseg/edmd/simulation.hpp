@@ -230,8 +230,12 @@ class Simulation {
   // prefetched; `table` tells each one's membership.
   static constexpr int kUnionCells = 54;
   int pair_cells(std::uint32_t i, std::uint32_t j, int* cells, const std::vector<UnionCell>*& table) const noexcept;
-  // predict_all_of() for two beads that just collided, scanning the union's cells once.
-  void predict_both(std::uint32_t i, std::uint32_t j, const int* cells, int n_cells, const std::vector<UnionCell>& table);
+  // Scans gather whole cells and evaluate the neighbours together unless a bead rides a
+  // plate (pairs with it are not straight) or many beads wait in the grid's spill list.
+  bool gathered_scans() const noexcept;
+  // predict_all_of() for two beads that just collided, scanning the union's cells once:
+  // `cells` (room for kUnionCells) from pair_cells(), or found here if `table` is null.
+  void predict_both(std::uint32_t i, std::uint32_t j, int* cells, int n_cells, const std::vector<UnionCell>* table);
   void schedule(std::uint32_t i) noexcept;
   void predict_everything();
 
