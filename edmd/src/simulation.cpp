@@ -58,7 +58,8 @@ constexpr std::int64_t kReorderRebases = 32;
 constexpr std::size_t kPrefetchedNext = 4;
 
 constexpr std::uint32_t kCheckpointMagic = 0x53594e43;  // "SYNC"
-constexpr std::uint32_t kCheckpointVersion = 3;  // 2: the parameters' fingerprint; 3: cell slots
+constexpr std::uint32_t kCheckpointVersion = 4;  // 2: the parameters' fingerprint; 3: cell slots;
+                                                 // 4: riding beads held in pair collisions (new dynamics)
 
 // FNV-1a over every parameter's bytes (doubles by bit pattern): a checkpoint remembers the
 // parameters it was written with, so one of another system with the same bead count (a
@@ -515,11 +516,15 @@ double Simulation::riding_pair_time(const Bead& a, std::uint32_t i, std::uint32_
   const double accel = gravity_ + plates_.amplitude * omega_ * omega_;  // bound on |a| of each bead
   double f, rate, dist, speed;
   eval(0.0, f, rate, dist, speed);
-  const double da = 2.0 * accel;
+  const double da = accel;  // one bead flies (-g), the other rides (|plate acceleration| <= Γω²)
   const double v_max = speed + da * horizon;
   const double r_max = dist + v_max * horizon;
   const double M = 2.0 * (v_max * v_max + r_max * da);
   double s = 0.0;
+  // f at which the pair is in contact: 0, or below it for a pair that already overlaps (a
+  // pressed pair, by at most kProbeOverlap): such a pair meets again at the depth it has, so
+  // that the overlap of a bead bouncing on a riding one cannot grow from bounce to bounce.
+  double level = 0.0;
   if (f <= 0.0) {  // touching: collide now only if approaching beyond rounding (kTouchSlop)
     double ri[3], vi[3], rj[3], vj[3];
     state(i, t0, ri, vi);
@@ -528,34 +533,51 @@ double Simulation::riding_pair_time(const Bead& a, std::uint32_t i, std::uint32_
                                       std::abs(vj[1]) + std::abs(vj[2]));
     if (rate < -2.0 * slop) return t0;  // rate = 2 dr·dv
     // Touching but not approaching (a bead that collided, then began to ride). The motion
-    // is curved, so the pair can come back while still in reach: look again where the
-    // bound f(δ) >= f(0) + rate δ - Mδ²/2 peaks, or later, at the δ where Mδ²/4 (the
-    // deepest overlap a contact before then can reach) is kProbeOverlap.
-    s = std::max(std::max(rate, 0.0) / M, std::sqrt(4.0 * kProbeOverlap / M));
-    if (s >= horizon) return kNever;
-    eval(s, f, rate, dist, speed);
-    if (f <= 0.0) {
-      if (rate < 0.0) return t0 + s;  // pressed back together: collide there
-      again = t0 + s;                 // still touching, undecided: look again from there
-      return kNever;
+    // is curved, so the pair can come back while still in reach. The bound
+    // f(δ) >= f(0) + rate δ - Mδ²/2 peaks at δ = rate / M: if the pair has moved apart
+    // there, its return is found exactly, as any pair's.
+    const double peak = std::max(rate, 0.0) / M;
+    bool apart = false;
+    if (peak > 0.0 && peak < horizon) {
+      double fp, rp, dp, sp;
+      eval(peak, fp, rp, dp, sp);
+      if (fp > f) {
+        if (fp <= 0.0) level = f;
+        apart = true;
+        s = peak, f = fp, rate = rp;
+      }
+    }
+    if (!apart) {
+      // Pressed, with no normal speed to speak of: look again later, at the δ where Mδ²/4
+      // (the deepest overlap a contact before then can reach) is kProbeOverlap.
+      s = std::max(peak, std::sqrt(4.0 * kProbeOverlap / M));
+      if (s >= horizon) return kNever;
+      eval(s, f, rate, dist, speed);
+      if (f <= 0.0) {
+        if (rate < 0.0) return t0 + s;  // pressed back together: collide there
+        again = t0 + s;                 // still touching, undecided: look again from there
+        return kNever;
+      }
     }
   }
   for (int step = 0; step < kRidingMaxSteps; ++step) {
-    const double delta = (rate + std::sqrt(std::max(0.0, rate * rate + 2.0 * M * f))) / M;
+    if (f > 0.0) level = 0.0;  // apart: they meet at contact
+    const double gap = f - level;
+    const double delta = (rate + std::sqrt(std::max(0.0, rate * rate + 2.0 * M * gap))) / M;
     const double s_next = s + std::max(delta, 1e-15 * params_.period());
     if (s_next >= horizon) return kNever;
     double fn, rn, dn, sn;
     eval(s_next, fn, rn, dn, sn);
-    if (fn <= 0.0) {
+    if (fn <= level) {
       auto fs = [&](double x) {
         double a1, a2, a3, a4;
         eval(x, a1, a2, a3, a4);
-        return a1;
+        return a1 - level;
       };
       boost::uintmax_t iters = 100;
       const double tol = 1e-15 * params_.period();
       auto close = [tol](double x, double y) { return std::abs(y - x) <= tol; };
-      const auto r = boost::math::tools::toms748_solve(fs, s, s_next, f, fn, close, iters, QuietPolicy());
+      const auto r = boost::math::tools::toms748_solve(fs, s, s_next, gap, fn - level, close, iters, QuietPolicy());
       return t0 + r.second;
     }
     s = s_next;
@@ -628,7 +650,6 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j, int* cells, int 
     predict_all_of(j);
     return;
   }
-  if (!table) n_cells = pair_cells(i, j, cells, table);  // the collision let the last riding bead fly
   const Grid& g = *grid_;
   const Bead& a = beads_[i];
   const Bead& b = beads_[j];
@@ -681,6 +702,11 @@ void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) co
     if (straight || (motion_[i] == Motion::Flying && motion_[j] == Motion::Flying)) {
       // Straight relative motion: bring j to i's time (now) and solve the quadratic.
       t = straight_pair_time(a, speed_a, beads_[j], L, gravity, cube);
+    } else if (motion_[i] != Motion::Flying && motion_[j] != Motion::Flying) {
+      // Both ride (the plates move together): straight too, at a constant height difference.
+      Bead b = beads_[j];
+      advance_copy(j, b, a.t);
+      t = straight_pair_time(a, speed_a, b, L, 0.0, cube);
     } else {
       double again = kNever;
       t = riding_pair_time(a, i, j, again);
@@ -832,16 +858,19 @@ void Simulation::collide_pair(std::uint32_t i, std::uint32_t j) {
   const core::Vec3 vi(a.vx, a.vy, a.vz), vj(b.vx, b.vy, b.vz);
   const core::Vec3 kick =
       params_.roughness > 0.0 ? core::draw_tangential_kick(normal, params_.roughness, rng_) : core::Vec3::Zero();
-  const core::PairVelocities out = core::pair_impact(vi, vj, normal, eps, kick);
+  // A riding bead is in resting contact with its plate: the plate takes the vertical part
+  // of its impulse and it rides on. (Pushed into the plate as a free bead, then bounced
+  // off it, it would hand a bead resting on it nearly all of its own vertical velocity: a
+  // restitution near 0 whatever ε, TC included, and the pair would collapse.)
+  const bool held_i = motion_[i] != Motion::Flying, held_j = motion_[j] != Motion::Flying;
+  const core::PairVelocities out =
+      held_i || held_j ? core::pair_impact_held(vi, vj, normal, eps, held_i ? 0.0 : 1.0, held_j ? 0.0 : 1.0, kick)
+                       : core::pair_impact(vi, vj, normal, eps, kick);
   a.vx = out.first.x(), a.vy = out.first.y(), a.vz = out.first.z();
   b.vx = out.second.x(), b.vy = out.second.y(), b.vz = out.second.z();
   a.last = b.last = now_;
   ++counter_[i];
   ++counter_[j];
-  // A riding bead pushed by a collision flies (into the plate, if so: an immediate impact).
-  if (motion_[i] != Motion::Flying) --riding_;
-  if (motion_[j] != Motion::Flying) --riding_;
-  motion_[i] = motion_[j] = Motion::Flying;
   ++counters_.pair;
   if (!pair_observers_.empty()) {
     PairCollision pc;
@@ -1135,7 +1164,9 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
     }
   }
   // No event missed: a fresh prediction of every bead finds no collision or impact before
-  // the queue's next event.
+  // the queue's next event. Except a pressed contact with a riding bead: touching to within
+  // the tolerance, it is collided a little late by design (kProbeOverlap), and a prediction
+  // started at another instant resolves it at another; its overlap is what is checked.
   const double next = queue_.top_time();
   for (std::uint32_t i = 0; i < beads_.size(); ++i) {
     const Bead b = at_now(i);
@@ -1143,7 +1174,14 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
     predict_pairs(i, b, p);
     predict_wall(i, b, p);
     const double slack = tolerance * rebase_interval_;
-    if ((p.partner != kNoPartner && p.pair < next - slack) ||
+    bool pressed = false;
+    if (p.partner != kNoPartner && (motion_[i] != Motion::Flying || motion_[p.partner] != Motion::Flying)) {
+      const BeadView& u = views[i];
+      const BeadView& w = views[p.partner];
+      const double dx = minimum_image(w.x - u.x, box_), dy = minimum_image(w.y - u.y, box_), dz = w.z - u.z;
+      pressed = std::sqrt(dx * dx + dy * dy + dz * dz) - 1.0 <= tolerance;
+    }
+    if ((p.partner != kNoPartner && !pressed && p.pair < next - slack) ||
         ((p.wall_type == EventType::Bottom || p.wall_type == EventType::Top) && p.wall < next - slack))
       ++r.missed;
   }

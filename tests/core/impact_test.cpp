@@ -31,6 +31,21 @@ Vec3 random_vec(std::mt19937_64& rng, double scale) {
 
 double kinetic(const Vec3& a, const Vec3& b) { return 0.5 * a.squaredNorm() + 0.5 * b.squaredNorm(); }
 
+// The i-th random collision of a property test: velocities, normal, ε (1 every tenth
+// case), a tangential kick every other case.
+struct RandomCase {
+  Vec3 v1, v2, n, kick;
+  double eps;
+};
+RandomCase random_case(std::mt19937_64& rng, int i) {
+  std::uniform_real_distribution<double> e(0, 1);
+  RandomCase c;
+  c.v1 = random_vec(rng, 30), c.v2 = random_vec(rng, 30), c.n = random_unit(rng);
+  c.eps = i % 10 == 0 ? 1.0 : e(rng);
+  c.kick = (i % 2) ? random_vec(rng, 5) : Vec3::Zero();
+  return c;
+}
+
 }  // namespace
 
 TEST_CASE("impact: plate impact reverses the relative velocity, scaled by ε") {
@@ -56,11 +71,8 @@ TEST_CASE("impact: plate impact reverses the relative velocity, scaled by ε") {
 
 TEST_CASE("impact: pair impact conserves momentum and obeys the normal restitution law") {
   std::mt19937_64 rng(23);
-  std::uniform_real_distribution<double> e(0, 1);
   for (int i = 0; i < 20000; ++i) {
-    const Vec3 v1 = random_vec(rng, 30), v2 = random_vec(rng, 30), n = random_unit(rng);
-    const double eps = i % 10 == 0 ? 1.0 : e(rng);
-    const Vec3 kick = (i % 2) ? random_vec(rng, 5) : Vec3::Zero();
+    const auto [v1, v2, n, kick, eps] = random_case(rng, i);
     const PairVelocities out = pair_impact(v1, v2, n, eps, kick);
     const double scale = v1.norm() + v2.norm() + kick.norm();
     INFO("case " << i << " eps=" << eps);
@@ -166,4 +178,61 @@ TEST_CASE("impact: draw_tangential_kick is tangential, isotropic, with variance 
   }
   // σ = 0: no kick at all.
   CHECK(draw_tangential_kick(Vec3::UnitZ(), 0.0, rng) == Vec3::Zero());
+}
+
+TEST_CASE("impact: a held bead (riding a plate) keeps its vertical velocity; the pair obeys the restitution law") {
+  // The plate takes the vertical part of a held bead's impulse: horizontal momentum is
+  // conserved, the held bead's vz is untouched, and the normal relative velocity still
+  // reverses and shrinks by ε (the impulse is larger, the held bead being stiffer).
+  std::mt19937_64 rng(31);
+  for (int i = 0; i < 20000; ++i) {
+    const auto [v1, v2, n, kick, eps] = random_case(rng, i);
+    const double free1 = (i % 3 == 0) ? 1.0 : 0.0, free2 = (i % 3 == 1) ? 1.0 : 0.0;  // one or both held
+    const PairVelocities out = pair_impact_held(v1, v2, n, eps, free1, free2, kick);
+    const double scale = v1.norm() + v2.norm() + kick.norm();
+    INFO("case " << i << " eps=" << eps << " free " << free1 << free2);
+    const Vec3 dp = out.first + out.second - v1 - v2;
+    REQUIRE(std::hypot(dp.x(), dp.y()) <= kRoundoff * scale);
+    if (free1 == 0.0) REQUIRE(out.first.z() == v1.z());
+    if (free2 == 0.0) REQUIRE(out.second.z() == v2.z());
+    if (kick.isZero()) {
+      // With a kick the held bead cannot take its share's vertical part: only ε is checked
+      // without one. (A kick is tangential: the normal law then holds to the kick's share.)
+      const double wn = (v1 - v2).dot(n);
+      REQUIRE((out.first - out.second).dot(n) == Approx(-eps * wn).margin(kRoundoff * scale));
+    }
+  }
+}
+
+TEST_CASE("impact: pair_impact_held with both beads free is pair_impact") {
+  std::mt19937_64 rng(37);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 v1 = random_vec(rng, 30), v2 = random_vec(rng, 30), n = random_unit(rng), kick = random_vec(rng, 5);
+    const PairVelocities a = pair_impact(v1, v2, n, 0.6, kick), b = pair_impact_held(v1, v2, n, 0.6, 1.0, 1.0, kick);
+    REQUIRE((a.first - b.first).norm() <= kRoundoff * 60);
+    REQUIRE((a.second - b.second).norm() <= kRoundoff * 60);
+  }
+}
+
+TEST_CASE("impact: a bead falling onto a held one, known answer; elastic in the plate's frame") {
+  // Bead 1 falls at 1 onto bead 2 held on a plate at rest, the line of centres at
+  // 53.13° below the horizontal: n = (0.6, 0, -0.8). Approach 0.8; the mobility is
+  // 1 + 0.6² = 1.36; ε = 1: impulse 1.6 / 1.36 = 20/17 along n.
+  const Vec3 n(0.6, 0.0, -0.8);
+  const PairVelocities out = pair_impact_held(Vec3(0, 0, -1), Vec3::Zero(), n, 1.0, 1.0, 0.0);
+  const double p = 20.0 / 17.0;
+  CHECK((out.first - Vec3(-0.6 * p, 0.0, -1.0 + 0.8 * p)).norm() <= kRoundoff);
+  CHECK((out.second - Vec3(0.6 * p, 0.0, 0.0)).norm() <= kRoundoff);
+  CHECK(kinetic(out.first, out.second) == Approx(0.5).epsilon(kRoundoff));
+  // Any vertical plate velocity u: elastic in the frame moving with the plate.
+  std::mt19937_64 rng(41);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 v1 = random_vec(rng, 30), n2 = random_unit(rng);
+    const double u = std::uniform_real_distribution<double>(-5, 5)(rng);
+    const Vec3 v2 = Vec3(random_vec(rng, 30).x(), random_vec(rng, 30).y(), u);
+    const PairVelocities o = pair_impact_held(v1, v2, n2, 1.0, 1.0, 0.0);
+    const Vec3 lift(0, 0, u);
+    const double before = kinetic(v1 - lift, v2 - lift), after = kinetic(o.first - lift, o.second - lift);
+    REQUIRE(after == Approx(before).margin(kRoundoff * (before + 1)));
+  }
 }

@@ -18,5 +18,7 @@ syncseg_add_test(edmd_regression_liftoff_rebase_test SOURCES regression_liftoff_
                  LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_regression_touching_pairs_test SOURCES regression_touching_pairs_test.cpp
                  LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_regression_pressed_on_riding_test SOURCES regression_pressed_on_riding_test.cpp
+                 LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_regression_checkpoint_sizes_test SOURCES regression_checkpoint_sizes_test.cpp
                  LIBS syncseg::edmd LABELS edmd)

@@ -64,12 +64,13 @@ class ContactCheck : public Observer {
 
 // Contacts at a collision are within this of 1 diameter: collision times are exact to a
 // few ulps of the rebased clock, times speeds ~60 (1e-14), plus the riding-pair root
-// bracket 1e-15 T; a collision "at a distance" is off by ~1e-2 or more. A bead pushed
-// along by a riding one (a pressed contact, common at ε = 0) is resolved by a chain of
-// TC-elastic collisions, each up to kProbeOverlap (1e-10) deep, whose overlap drifts:
-// measured up to 3e-8 over such chains. 1e-6 is 30x that, and 1e-4 of the bug's 1e-2.
+// bracket 1e-15 T; a collision "at a distance" is off by ~1e-2 or more. A bead pressed
+// onto a riding one (common at ε = 0) is resolved by a chain of TC-elastic collisions,
+// each up to kProbeOverlap (1e-10) deep; since regression_pressed_on_riding_test's fix the
+// chain keeps its depth (measured: 1.6e-11 deepest at ε = 0), so such contacts are held
+// to kContactTol too, 1e7 below the bug's 1e-2. (The chain used to drift to 3e-8.)
 constexpr double kContactTol = 1e-9;
-constexpr double kPressedOverlapTol = 1e-6;
+constexpr double kPressedOverlapTol = kContactTol;
 
 SystemParams inelastic_a(double tc) {
   SystemParams p = edmd::test::small_paper_bilayer();

@@ -199,6 +199,7 @@ TEST_CASE("simulate: a tiny scene writes extended XYZ, CSVs with full headers an
   CHECK_THAT(r.out, Contains(" events/s, "));
   CHECK_THAT(r.out, Contains(" collisions/s"));
   CHECK_THAT(r.out, Contains("  TC model: "));
+  CHECK_THAT(r.out, !Contains("  note: TC made"));  // the paper's bilayer: few pressed contacts
   CHECK_THAT(r.out, Contains("  invariant checks: 10 passed"));
   CHECK_THAT(r.out, Contains(" bytes per bead"));
   CHECK_THAT(r.out, Contains("  verdict: "));
@@ -260,6 +261,37 @@ TEST_CASE("simulate: a tiny scene writes extended XYZ, CSVs with full headers an
   CHECK_THAT(read_all(out / "segregation_fit.csv"), Contains("\nrun,seed,exponent,exponent_error,prefactor,points,"
                                                              "segregated,ratio,p_value,confidence\n1,1,"));
   CHECK_THAT(read_all(out / "events.csv"), Contains("\nrun,seed,t_end,events,collisions,pair,bottom,top,cell,"));
+}
+
+TEST_CASE("simulate: a run spent on pressed contacts says so in its summary") {
+  // ε = 0 with the plates below g (Γω² = 493 < 980): beads land on riding beads and stay
+  // pressed on them; TC makes nearly every pair collision elastic.
+  const Workspace ws("simulate_pressed");
+  ws.write("pressed.toml", R"(name = "pressed"
+[system]
+beads = 100
+box = 12
+[drive]
+amplitude = 0.005
+[species.A]
+restitution = 0.0
+[species.B]
+restitution = 0.0
+[pairs]
+AA = 0.0
+BB = 0.0
+AB = 0.0
+[run]
+t_end = 0.02
+[output]
+dir = "results"
+)");
+  const Result r = ws.run("simulate pressed.toml -q --no-figures");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("  note: TC made "));
+  CHECK_THAT(r.out, Contains("% of the pair collisions elastic: beads pressed on one another"));
+  CHECK_THAT(r.out, Contains("invariant checks: "));
 }
 
 TEST_CASE("simulate: a scene typo is exit 2 with file:line and key, and nothing is written") {

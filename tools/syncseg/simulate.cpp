@@ -344,6 +344,13 @@ void print_summary(const SimulateScene& scene, const SimulateState& state, const
                             : "");
   fmt::print("  TC model: {} pair and {} plate collisions made elastic; {} rides on a plate\n", count(c.tc_pair),
              count(c.tc_plate), count(c.ride_starts));
+  // Most collisions elastic by TC: beads pressed on one another, which is what a slow run
+  // of such a scene spends its events on; say so rather than leave the user guessing.
+  if (c.pair > 0 && 2 * c.tc_pair > c.pair)
+    fmt::print("  note: TC made {:.0f}% of the pair collisions elastic: beads pressed on one another (ε near 0, or "
+               "Γω² < g) are resolved as chains of micro-collisions, the events this run spent most on "
+               "(edmd/README.md, \"Pressed contacts\")\n",
+               100.0 * double(c.tc_pair) / double(c.pair));
   if (c.contact_failures > 0) fmt::print("  CONTACT SOLVER FAILURES: {}\n", c.contact_failures);
   fmt::print("  invariant checks: {} passed (tolerance {}; deepest overlap {:.3g}, deepest plate penetration {:.3g})\n",
              state.checks_passed, format_number(scene.invariant_tolerance), state.max_overlap, state.max_penetration);

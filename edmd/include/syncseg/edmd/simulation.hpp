@@ -112,6 +112,7 @@ struct InvariantReport {
   std::int64_t overlaps = 0;         ///< pairs overlapping beyond the tolerance
   std::int64_t outside = 0;          ///< beads beyond a plate beyond the tolerance
   std::int64_t missed = 0;           ///< beads whose fresh prediction is earlier than the queue's next event
+                                     ///< (but a pressed contact with a riding bead: its overlap is checked)
   bool ok() const noexcept { return overlaps == 0 && outside == 0 && missed == 0; }
   std::string report() const;
 };
@@ -234,7 +235,7 @@ class Simulation {
   // plate (pairs with it are not straight) or many beads wait in the grid's spill list.
   bool gathered_scans() const noexcept;
   // predict_all_of() for two beads that just collided, scanning the union's cells once:
-  // `cells` (room for kUnionCells) from pair_cells(), or found here if `table` is null.
+  // `cells` and `table` from pair_cells() (a collision does not change gathered_scans()).
   void predict_both(std::uint32_t i, std::uint32_t j, int* cells, int n_cells, const std::vector<UnionCell>* table);
   void schedule(std::uint32_t i) noexcept;
   void predict_everything();
