@@ -48,6 +48,10 @@ constexpr double kTouchSlop = 1e-12;
 // check_invariants()' default tolerance. (The later, the fewer events a bead pushed along
 // by a riding one costs: each look may find it pressed back and collide it.)
 constexpr double kProbeOverlap = 1e-10;
+// A touching riding pair counts as moving apart only if f = |Δr|² - 1 grows by more than
+// this: the rounding of f for positions up to ~10³ diameters is ~1e-13, and the bounce of a
+// pressed pair after a probe collision lifts f by ~1e-10.
+constexpr double kApartNoise = 1e-12;
 
 // Beads are re-sorted into cell order every this many rebases (periods of the bilayer,
 // time units of the cube): they move a few cells in that time.
@@ -541,7 +545,7 @@ double Simulation::riding_pair_time(const Bead& a, std::uint32_t i, std::uint32_
     if (peak > 0.0 && peak < horizon) {
       double fp, rp, dp, sp;
       eval(peak, fp, rp, dp, sp);
-      if (fp > f) {
+      if (fp - f > kApartNoise) {
         if (fp <= 0.0) level = f;
         apart = true;
         s = peak, f = fp, rate = rp;
@@ -1165,9 +1169,12 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
   }
   // No event missed: a fresh prediction of every bead finds no collision or impact before
   // the queue's next event. Except a pressed contact with a riding bead: touching to within
-  // the tolerance, it is collided a little late by design (kProbeOverlap), and a prediction
-  // started at another instant resolves it at another; its overlap is what is checked.
+  // the tolerance and approaching no faster than a probe's wait can make it (twice
+  // sqrt(2 a kProbeOverlap), a bounding the relative acceleration), it is collided a little
+  // late by design, and a prediction started at another instant resolves it at another;
+  // its overlap is what is checked.
   const double next = queue_.top_time();
+  const double probe_speed = 2.0 * std::sqrt(2.0 * (gravity_ + plates_.amplitude * omega_ * omega_) * kProbeOverlap);
   for (std::uint32_t i = 0; i < beads_.size(); ++i) {
     const Bead b = at_now(i);
     Pending p{kNever, kNever, kNever, kNoPartner, 0, 0, 0, EventType::None, 0};
@@ -1179,7 +1186,8 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
       const BeadView& u = views[i];
       const BeadView& w = views[p.partner];
       const double dx = minimum_image(w.x - u.x, box_), dy = minimum_image(w.y - u.y, box_), dz = w.z - u.z;
-      pressed = std::sqrt(dx * dx + dy * dy + dz * dz) - 1.0 <= tolerance;
+      const double closing = dx * (w.vx - u.vx) + dy * (w.vy - u.vy) + dz * (w.vz - u.vz);
+      pressed = std::sqrt(dx * dx + dy * dy + dz * dz) - 1.0 <= tolerance && std::abs(closing) <= probe_speed;
     }
     if ((p.partner != kNoPartner && !pressed && p.pair < next - slack) ||
         ((p.wall_type == EventType::Bottom || p.wall_type == EventType::Top) && p.wall < next - slack))

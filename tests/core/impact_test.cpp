@@ -186,7 +186,8 @@ TEST_CASE("impact: a held bead (riding a plate) keeps its vertical velocity; the
   // reverses and shrinks by ε (the impulse is larger, the held bead being stiffer).
   std::mt19937_64 rng(31);
   for (int i = 0; i < 20000; ++i) {
-    const auto [v1, v2, n, kick, eps] = random_case(rng, i);
+    auto [v1, v2, n, kick, eps] = random_case(rng, i);
+    if ((v1 - v2).dot(n) < 0.0) n = -n;  // collisions happen to approaching beads
     const double free1 = (i % 3 == 0) ? 1.0 : 0.0, free2 = (i % 3 == 1) ? 1.0 : 0.0;  // one or both held
     const PairVelocities out = pair_impact_held(v1, v2, n, eps, free1, free2, kick);
     const double scale = v1.norm() + v2.norm() + kick.norm();
@@ -195,11 +196,13 @@ TEST_CASE("impact: a held bead (riding a plate) keeps its vertical velocity; the
     REQUIRE(std::hypot(dp.x(), dp.y()) <= kRoundoff * scale);
     if (free1 == 0.0) REQUIRE(out.first.z() == v1.z());
     if (free2 == 0.0) REQUIRE(out.second.z() == v2.z());
+    const double wn_after = (out.first - out.second).dot(n);
+    REQUIRE(wn_after <= kRoundoff * scale);  // never left approaching, kick or not
     if (kick.isZero()) {
-      // With a kick the held bead cannot take its share's vertical part: only ε is checked
-      // without one. (A kick is tangential: the normal law then holds to the kick's share.)
+      // The law against the velocities before. (With a kick a held bead cannot take its
+      // share's vertical part, which moves the approach the law applies to.)
       const double wn = (v1 - v2).dot(n);
-      REQUIRE((out.first - out.second).dot(n) == Approx(-eps * wn).margin(kRoundoff * scale));
+      REQUIRE(wn_after == Approx(-eps * wn).margin(kRoundoff * scale));
     }
   }
 }
@@ -207,7 +210,9 @@ TEST_CASE("impact: a held bead (riding a plate) keeps its vertical velocity; the
 TEST_CASE("impact: pair_impact_held with both beads free is pair_impact") {
   std::mt19937_64 rng(37);
   for (int i = 0; i < 2000; ++i) {
-    const Vec3 v1 = random_vec(rng, 30), v2 = random_vec(rng, 30), n = random_unit(rng), kick = random_vec(rng, 5);
+    const Vec3 v1 = random_vec(rng, 30), v2 = random_vec(rng, 30), kick = random_vec(rng, 5);
+    Vec3 n = random_unit(rng);
+    if ((v1 - v2).dot(n) < 0.0) n = -n;  // approaching (pair_impact_held pushes only)
     const PairVelocities a = pair_impact(v1, v2, n, 0.6, kick), b = pair_impact_held(v1, v2, n, 0.6, 1.0, 1.0, kick);
     REQUIRE((a.first - b.first).norm() <= kRoundoff * 60);
     REQUIRE((a.second - b.second).norm() <= kRoundoff * 60);
@@ -227,9 +232,11 @@ TEST_CASE("impact: a bead falling onto a held one, known answer; elastic in the 
   // Any vertical plate velocity u: elastic in the frame moving with the plate.
   std::mt19937_64 rng(41);
   for (int i = 0; i < 2000; ++i) {
-    const Vec3 v1 = random_vec(rng, 30), n2 = random_unit(rng);
+    const Vec3 v1 = random_vec(rng, 30);
+    Vec3 n2 = random_unit(rng);
     const double u = std::uniform_real_distribution<double>(-5, 5)(rng);
     const Vec3 v2 = Vec3(random_vec(rng, 30).x(), random_vec(rng, 30).y(), u);
+    if ((v1 - v2).dot(n2) < 0.0) n2 = -n2;
     const PairVelocities o = pair_impact_held(v1, v2, n2, 1.0, 1.0, 0.0);
     const Vec3 lift(0, 0, u);
     const double before = kinetic(v1 - lift, v2 - lift), after = kinetic(o.first - lift, o.second - lift);

@@ -14,7 +14,8 @@
 // 2. A pair already overlapping by a probe's depth was met again only at contact depth 0
 //    from below, one probe later and deeper: now it meets again at the depth it has.
 // 3. check_invariants counted such a pressed contact, collided a little late by design,
-//    as a missed event; it now checks its overlap instead.
+//    as a missed event; it now checks its overlap instead (for a pair touching and closing
+//    no faster than a probe's wait allows; any faster approach is still a missed event).
 #include <catch2/catch.hpp>
 
 #include <algorithm>

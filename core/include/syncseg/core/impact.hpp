@@ -1,6 +1,8 @@
 #pragma once
 // Impact laws: small pure functions of (state, params), no loops, no I/O.
 
+#include <algorithm>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross(), used by draw_tangential_kick
 #include <random>
@@ -38,18 +40,20 @@ inline PairVelocities pair_impact(const Vec3& v1, const Vec3& v2, const Vec3& no
 /// the vertical part of that bead's impulse, as a resting contact does, so the bead keeps
 /// its vertical velocity (the plate's) and only its horizontal velocity changes.
 /// `free1`, `free2`: 1 for a flying bead, 0 for one a plate holds (vertical inverse
-/// masses). The normal relative velocity still reverses and shrinks by ε, now against the
-/// bead and its plate together; with both free this is pair_impact(). Horizontal momentum
-/// is conserved. The kick is shared as in pair_impact(), its vertical part taken by a plate.
+/// masses). The kick is shared as in pair_impact(), a plate taking a held bead's vertical
+/// part of it; the normal relative velocity the beads then have reverses and shrinks by ε,
+/// now against the bead and its plate together (no impulse if the kick left them parting).
+/// With both free this is pair_impact(). Horizontal momentum is conserved.
 inline PairVelocities pair_impact_held(const Vec3& v1, const Vec3& v2, const Vec3& normal, double eps, double free1,
                                        double free2, const Vec3& tangential_kick = Vec3::Zero()) noexcept {
   const Vec3 w1(1.0, 1.0, free1), w2(1.0, 1.0, free2);
-  const double approach = (v1 - v2).dot(normal);
+  const Vec3 kick = 0.5 * (tangential_kick - tangential_kick.dot(normal) * normal);
+  const Vec3 u1 = v1 - w1.cwiseProduct(kick), u2 = v2 + w2.cwiseProduct(kick);
+  const double approach = std::max(0.0, (u1 - u2).dot(normal));
   // Impulse P along the normal: the normal relative velocity changes by P n·(W1 + W2) n.
   const double mobility = normal.dot(w1.cwiseProduct(normal)) + normal.dot(w2.cwiseProduct(normal));
   const Vec3 impulse = ((1.0 + eps) * approach / mobility) * normal;
-  const Vec3 kick = 0.5 * (tangential_kick - tangential_kick.dot(normal) * normal);
-  return {v1 - w1.cwiseProduct(impulse + kick), v2 + w2.cwiseProduct(impulse + kick)};
+  return {u1 - w1.cwiseProduct(impulse), u2 + w2.cwiseProduct(impulse)};
 }
 
 /// A Gaussian kick to the tangential relative velocity, isotropic in the plane
