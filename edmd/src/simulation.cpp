@@ -517,10 +517,9 @@ double Simulation::riding_pair_time(const Bead& a, std::uint32_t i, std::uint32_
     dist = std::sqrt(d2);
     speed = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
   };
-  const double accel = gravity_ + plates_.amplitude * omega_ * omega_;  // bound on |a| of each bead
   double f, rate, dist, speed;
   eval(0.0, f, rate, dist, speed);
-  const double da = accel;  // one bead flies (-g), the other rides (|plate acceleration| <= Γω²)
+  const double da = relative_acceleration_bound();
   const double v_max = speed + da * horizon;
   const double r_max = dist + v_max * horizon;
   const double M = 2.0 * (v_max * v_max + r_max * da);
@@ -1174,7 +1173,7 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
   // late by design, and a prediction started at another instant resolves it at another;
   // its overlap is what is checked.
   const double next = queue_.top_time();
-  const double probe_speed = 2.0 * std::sqrt(2.0 * (gravity_ + plates_.amplitude * omega_ * omega_) * kProbeOverlap);
+  const double probe_speed = 2.0 * std::sqrt(2.0 * relative_acceleration_bound() * kProbeOverlap);
   for (std::uint32_t i = 0; i < beads_.size(); ++i) {
     const Bead b = at_now(i);
     Pending p{kNever, kNever, kNever, kNoPartner, 0, 0, 0, EventType::None, 0};

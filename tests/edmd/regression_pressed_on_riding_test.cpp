@@ -55,24 +55,25 @@ std::vector<InitialBead> leaning_pair() {
   return {low, high};
 }
 
-InvariantReport worst_of_checks(Simulation& sim, double until, int checks) {
-  InvariantReport worst;
+// The deepest overlap over `checks` evenly spaced checks, each of which must pass.
+double deepest_over_checks(Simulation& sim, double until, int checks) {
+  double deepest = 0.0;
   for (int k = 1; k <= checks; ++k) {
     REQUIRE(sim.run_until(until * k / checks) == RunStatus::Completed);
     const InvariantReport r = sim.check_invariants(kTolerance);
     INFO("t = " << sim.time() << ": " << r.report());
     REQUIRE(r.ok());
-    worst.max_overlap = std::max(worst.max_overlap, r.max_overlap);
+    deepest = std::max(deepest, r.max_overlap);
   }
-  return worst;
+  return deepest;
 }
 
 }  // namespace
 
 TEST_CASE("regression: a bead leaning on a riding bead slides off without collapsing onto it", "[regression]") {
   Simulation sim(two_beads(0.5), leaning_pair());
-  const InvariantReport worst = worst_of_checks(sim, 0.1, 200);
-  INFO(sim.report() << "; deepest overlap " << worst.max_overlap);
+  const double deepest = deepest_over_checks(sim, 0.1, 200);
+  INFO(sim.report() << "; deepest overlap " << deepest);
   // Measured: 710 pair collisions (TC makes the late ones elastic) before it lands beside
   // the other bead; the collapse took 27,308. A tenth of that is the budget.
   CHECK(sim.counters().pair < 2700);
@@ -82,9 +83,9 @@ TEST_CASE("regression: a bead leaning on a riding bead slides off without collap
 
 TEST_CASE("regression: at ε = 0 a bead pressed onto a riding bead does not sink into it", "[regression]") {
   Simulation sim(two_beads(0.0), leaning_pair());
-  const InvariantReport worst = worst_of_checks(sim, 0.1, 200);
+  const double deepest = deepest_over_checks(sim, 0.1, 200);
   INFO(sim.report());
-  CHECK(worst.max_overlap <= kTolerance);
+  CHECK(deepest <= kTolerance);
 }
 
 TEST_CASE("regression: ε = 0 beads settling on riding ones keep every invariant", "[regression]") {
@@ -95,8 +96,8 @@ TEST_CASE("regression: ε = 0 beads settling on riding ones keep every invariant
   p.restitution.plate[0] = 0.0;
   p.restitution.pair[0][0] = 0.0;
   Simulation sim(p);
-  const InvariantReport worst = worst_of_checks(sim, 0.04, 100);
+  const double deepest = deepest_over_checks(sim, 0.04, 100);
   INFO(sim.report());
-  CHECK(worst.max_overlap <= kTolerance);
+  CHECK(deepest <= kTolerance);
   CHECK(sim.counters().tc_pair > 1000);  // the pressed contacts were there
 }

@@ -226,6 +226,9 @@ class Simulation {
   void predict_cell(std::uint32_t i, const Bead& self, Pending& p) const;
   void predict_wall(std::uint32_t i, const Bead& self, Pending& p) const;
   double riding_pair_time(const Bead& self, std::uint32_t i, std::uint32_t j, double& again) const;
+  // |a_i - a_j| for a flying bead (-g) and a riding one (the plate's, at most Γω²): the
+  // bound riding_pair_time steps with, and so the closing speed a pressed pair can reach.
+  double relative_acceleration_bound() const noexcept { return gravity_ + plates_.amplitude * omega_ * omega_; }
   void predict_all_of(std::uint32_t i);  // all three kinds, then schedule
   // The cells of the union of i's and j's neighbourhoods (at most kUnionCells), their slots
   // prefetched; `table` tells each one's membership.
