@@ -62,8 +62,9 @@ constexpr std::int64_t kReorderRebases = 32;
 constexpr std::size_t kPrefetchedNext = 4;
 
 constexpr std::uint32_t kCheckpointMagic = 0x53594e43;  // "SYNC"
-constexpr std::uint32_t kCheckpointVersion = 4;  // 2: the parameters' fingerprint; 3: cell slots;
-                                                 // 4: riding beads held in pair collisions (new dynamics)
+constexpr std::uint32_t kCheckpointVersion = 5;  // 2: the parameters' fingerprint; 3: cell slots;
+                                                 // 4: riding beads held in pair collisions (new dynamics);
+                                                 // 5: held collisions counted
 
 // FNV-1a over every parameter's bytes (doubles by bit pattern): a checkpoint remembers the
 // parameters it was written with, so one of another system with the same bead count (a
@@ -691,35 +692,38 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j, int* cells, int 
   schedule(j);
 }
 
+inline double Simulation::pair_time(std::uint32_t i, const Bead& a, double speed_a, std::uint32_t j,
+                                    bool straight, double& again) const {
+  const bool cube = geometry_ == Geometry::PeriodicCube;
+  if (straight || (motion_[i] == Motion::Flying && motion_[j] == Motion::Flying)) {
+    // Straight relative motion: bring j to i's time (now) and solve the quadratic.
+    return straight_pair_time(a, speed_a, beads_[j], box_, gravity_, cube);
+  }
+  if (motion_[i] != Motion::Flying && motion_[j] != Motion::Flying) {
+    // Both ride (the plates move together): straight too, at a constant height difference.
+    Bead b = beads_[j];
+    advance_copy(j, b, a.t);
+    return straight_pair_time(a, speed_a, b, box_, 0.0, cube);
+  }
+  return riding_pair_time(a, i, j, again);
+}
+
 void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) const {
   const Grid& g = *grid_;
   const bool straight = riding_ == 0;  // no bead rides a plate: every pair moves straight
-  const bool cube = geometry_ == Geometry::PeriodicCube;
-  const double L = box_, gravity = gravity_;
   double best = p.pair;
   std::uint32_t partner = p.partner;
   const double speed_a = std::abs(a.vx) + std::abs(a.vy) + std::abs(a.vz);
   g.for_each_in(c, [&](std::uint32_t j) {
     if (j == i) return;
-    double t;
-    if (straight || (motion_[i] == Motion::Flying && motion_[j] == Motion::Flying)) {
-      // Straight relative motion: bring j to i's time (now) and solve the quadratic.
-      t = straight_pair_time(a, speed_a, beads_[j], L, gravity, cube);
-    } else if (motion_[i] != Motion::Flying && motion_[j] != Motion::Flying) {
-      // Both ride (the plates move together): straight too, at a constant height difference.
-      Bead b = beads_[j];
-      advance_copy(j, b, a.t);
-      t = straight_pair_time(a, speed_a, b, L, 0.0, cube);
-    } else {
-      double again = kNever;
-      t = riding_pair_time(a, i, j, again);
-      if (t == kNever) {  // nothing before `again`: look again then
-        if (again < best) {
-          best = again;
-          partner = kNoPartner;
-        }
-        return;
+    double again = kNever;
+    const double t = pair_time(i, a, speed_a, j, straight, again);
+    if (t == kNever) {  // a riding pair with nothing before `again`: look again then
+      if (again < best) {
+        best = again;
+        partner = kNoPartner;
       }
+      return;
     }
     if (t < best) {
       best = t;
@@ -753,13 +757,18 @@ void Simulation::scan_cells(std::uint32_t i, const Bead& a, const int* cells, in
 }
 
 void Simulation::predict_pairs(std::uint32_t i, const Bead& a, Pending& p) const {
-  const Grid& g = *grid_;
   p.pair = kNever;
   p.partner = kNoPartner;
+  int cells[27];
+  const int n = neighbourhood(i, cells);
+  scan_cells(i, a, cells, n, p);
+}
+
+int Simulation::neighbourhood(std::uint32_t i, int* cells) const noexcept {
+  const Grid& g = *grid_;
   const int cx = g.coord[3 * i], cy = g.coord[3 * i + 1], cz = g.coord[3 * i + 2];
   const int xs[3] = {g.wrap(cx - 1), cx, g.wrap(cx + 1)};
   const int ys[3] = {g.wrap(cy - 1), cy, g.wrap(cy + 1)};
-  int cells[27];
   int n = 0;
   if (g.dims == 2) {
     for (const int y : ys)
@@ -770,7 +779,7 @@ void Simulation::predict_pairs(std::uint32_t i, const Bead& a, Pending& p) const
       for (const int y : ys)
         for (const int x : xs) cells[n++] = g.index(x, y, z);
   }
-  scan_cells(i, a, cells, n, p);
+  return n;
 }
 
 void Simulation::predict_cell(std::uint32_t i, const Bead& b, Pending& p) const {
@@ -875,6 +884,7 @@ void Simulation::collide_pair(std::uint32_t i, std::uint32_t j) {
   ++counter_[i];
   ++counter_[j];
   ++counters_.pair;
+  if (held_i || held_j) ++counters_.held_pair;
   if (!pair_observers_.empty()) {
     PairCollision pc;
     pc.time = time();
@@ -891,6 +901,7 @@ void Simulation::collide_pair(std::uint32_t i, std::uint32_t j) {
     }
     pc.restitution = eps;
     pc.tc_acted = tc;
+    pc.held = held_i || held_j;
     for (Observer* o : pair_observers_) o->on_pair(pc);
   }
   queue_.prefetch_entry(j);  // j's old key is erased from its bucket after the scan
@@ -1166,31 +1177,41 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
       if (worst > tolerance) ++r.outside;
     }
   }
-  // No event missed: a fresh prediction of every bead finds no collision or impact before
-  // the queue's next event. Except a pressed contact with a riding bead: touching to within
-  // the tolerance and approaching no faster than a probe's wait can make it (twice
-  // sqrt(2 a kProbeOverlap), a bounding the relative acceleration), it is collided a little
-  // late by design, and a prediction started at another instant resolves it at another;
-  // its overlap is what is checked.
+  // No event missed: a fresh prediction of every pair of neighbours and of every bead's
+  // plate impact finds nothing before the queue's next event. (Every pair, not a bead's
+  // earliest partner only, so that one excused pair cannot hide another.) Excused: a pressed
+  // contact with a riding bead, touching to within the tolerance and approaching no faster
+  // than a probe's wait can make it (twice sqrt(2 a kProbeOverlap), a bounding the relative
+  // acceleration): it is collided a little late by design, and a prediction started at
+  // another instant resolves it at another; its overlap is what is checked.
   const double next = queue_.top_time();
+  const double slack = tolerance * rebase_interval_;
   const double probe_speed = 2.0 * std::sqrt(2.0 * relative_acceleration_bound() * kProbeOverlap);
+  auto pressed = [&](std::uint32_t i, std::uint32_t j) {
+    if (motion_[i] == Motion::Flying && motion_[j] == Motion::Flying) return false;
+    const BeadView& u = views[i];
+    const BeadView& w = views[j];
+    const double dx = minimum_image(w.x - u.x, box_), dy = minimum_image(w.y - u.y, box_), dz = w.z - u.z;
+    const double closing = dx * (w.vx - u.vx) + dy * (w.vy - u.vy) + dz * (w.vz - u.vz);
+    return std::sqrt(dx * dx + dy * dy + dz * dz) - 1.0 <= tolerance && std::abs(closing) <= probe_speed;
+  };
+  const Grid& g = *grid_;
   for (std::uint32_t i = 0; i < beads_.size(); ++i) {
     const Bead b = at_now(i);
     Pending p{kNever, kNever, kNever, kNoPartner, 0, 0, 0, EventType::None, 0};
-    predict_pairs(i, b, p);
     predict_wall(i, b, p);
-    const double slack = tolerance * rebase_interval_;
-    bool pressed = false;
-    if (p.partner != kNoPartner && (motion_[i] != Motion::Flying || motion_[p.partner] != Motion::Flying)) {
-      const BeadView& u = views[i];
-      const BeadView& w = views[p.partner];
-      const double dx = minimum_image(w.x - u.x, box_), dy = minimum_image(w.y - u.y, box_), dz = w.z - u.z;
-      const double closing = dx * (w.vx - u.vx) + dy * (w.vy - u.vy) + dz * (w.vz - u.vz);
-      pressed = std::sqrt(dx * dx + dy * dy + dz * dz) - 1.0 <= tolerance && std::abs(closing) <= probe_speed;
-    }
-    if ((p.partner != kNoPartner && !pressed && p.pair < next - slack) ||
-        ((p.wall_type == EventType::Bottom || p.wall_type == EventType::Top) && p.wall < next - slack))
-      ++r.missed;
+    bool missed = (p.wall_type == EventType::Bottom || p.wall_type == EventType::Top) && p.wall < next - slack;
+    const double speed = std::abs(b.vx) + std::abs(b.vy) + std::abs(b.vz);
+    int cells[27];
+    const int n = neighbourhood(i, cells);
+    for (int k = 0; k < n && !missed; ++k)
+      g.for_each_in(cells[k], [&](std::uint32_t j) {
+        if (j == i) return;
+        double again = kNever;
+        const double t = pair_time(i, b, speed, j, riding_ == 0, again);
+        if (t < next - slack && !pressed(i, j)) missed = true;
+      });
+    if (missed) ++r.missed;
   }
   return r;
 }
@@ -1211,6 +1232,7 @@ std::string Simulation::report() const {
       << " events (pair " << c.pair << ", bottom " << c.bottom << ", top " << c.top << ", cell " << c.cell
       << ", lift-off " << c.liftoff << ", recheck " << c.recheck << ", stale " << c.stale << "); TC acted on "
       << c.tc_pair << " pair and " << c.tc_plate << " plate collisions; " << c.ride_starts << " rides";
+  if (c.held_pair) out << "; " << c.held_pair << " pair collisions with a riding bead";
   if (c.crowded) out << "; " << c.crowded << " entries into full cells";
   if (c.contact_failures) out << "; CONTACT SOLVER FAILURES " << c.contact_failures;
   return out.str();

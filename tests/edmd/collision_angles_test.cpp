@@ -1,5 +1,6 @@
 // CollisionAngleObserver on synthetic collisions: the pair index, θ binning, the mean
-// angle, ε_eff(θ) known answers, the start time, validation and checkpointing.
+// angle, ε_eff(θ) known answers, collisions with a held bead, the start time, validation
+// and checkpointing.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -52,6 +53,13 @@ double expected_eff(double theta, double eps, double U = 3.0, double w = 2.0) {
   return 1.0 + std::pow(k * std::cos(theta) / U, 2);
 }
 
+// An observer of two species in 15° bins.
+CollisionAngleObserver fifteen_degree_bins() {
+  CollisionAngleOptions o;
+  o.bins = 6;
+  return CollisionAngleObserver(2, o);
+}
+
 }  // namespace
 
 TEST_CASE("collision angles: the unordered pair index", "[collision_angles]") {
@@ -101,9 +109,7 @@ TEST_CASE("collision angles: θ is binned over [0, π/2], whichever bead is on t
 }
 
 TEST_CASE("collision angles: ε_eff(θ) known answers", "[collision_angles]") {
-  CollisionAngleOptions o;
-  o.bins = 6;  // 15° bins
-  CollisionAngleObserver obs(2, o);
+  CollisionAngleObserver obs = fifteen_degree_bins();
   const double deg = std::numbers::pi / 180.0;
   // Nearly horizontal line of centres: out-of-phase beads (±w) moving together (U)
   // exchange little along the normal; ε_eff = 1 + (k cos θ / U)², just above 1.
@@ -144,6 +150,28 @@ TEST_CASE("collision angles: ε_eff(θ) known answers", "[collision_angles]") {
   CHECK(std::isnan(bb[5]));                          // ...but not in ε_eff
 }
 
+TEST_CASE("collision angles: a collision with a held bead counts in θ, apart, but not in ε_eff", "[collision_angles]") {
+  CollisionAngleObserver obs = fifteen_degree_bins();
+  const double deg = std::numbers::pi / 180.0;
+  obs.on_pair(collision(35 * deg, 0, 1, 0.7));
+  PairCollision held = collision(40 * deg, 1, 0, 0.7, 3.0, 4.0);
+  held.held = true;
+  obs.on_pair(held);
+  const std::size_t ab = obs.pair_index(0, 1);
+  CHECK(obs.counts(ab)[2] == 2);
+  CHECK(obs.held(ab)[2] == 1);
+  CHECK(obs.total_held(ab) == 1);
+  CHECK(obs.total_held(obs.pair_index(0, 0)) == 0);
+  CHECK(obs.mean_angle(ab) == Approx(37.5 * deg));
+  // ε_eff is the free collision's alone, not the mean over both.
+  CHECK(obs.effective_restitution(ab)[2] == Approx(expected_eff(35 * deg, 0.7)));
+  // A bin holding only held collisions has no ε_eff.
+  held.normal[0] = std::cos(80 * deg), held.normal[2] = std::sin(80 * deg);
+  obs.on_pair(held);
+  CHECK(obs.held(ab)[5] == 1);
+  CHECK(std::isnan(obs.effective_restitution(ab)[5]));
+}
+
 TEST_CASE("collision angles: collisions before `start` are ignored", "[collision_angles]") {
   CollisionAngleOptions o;
   o.start = 2.0;
@@ -169,13 +197,18 @@ TEST_CASE("collision angles: options are validated, and the state survives a che
   }
 
   CollisionAngleObserver obs(2, {});
-  for (int k = 0; k < 50; ++k) obs.on_pair(collision(0.03 * k, std::uint8_t(k % 2), std::uint8_t(k % 3 == 0), 0.6));
+  for (int k = 0; k < 50; ++k) {
+    PairCollision c = collision(0.03 * k, std::uint8_t(k % 2), std::uint8_t(k % 3 == 0), 0.6);
+    c.held = k % 7 == 0;
+    obs.on_pair(c);
+  }
   std::stringstream buf;
   obs.save(buf);
   CollisionAngleObserver copy(2, {});
   copy.load(buf);
   for (std::size_t q = 0; q < obs.pairs(); ++q) {
     CHECK(copy.counts(q) == obs.counts(q));
+    CHECK(copy.held(q) == obs.held(q));
     CHECK(copy.mean_angle(q) == obs.mean_angle(q));
     const auto x = copy.effective_restitution(q), y = obs.effective_restitution(q);
     for (std::size_t k = 0; k < x.size(); ++k) CHECK((x[k] == y[k] || (std::isnan(x[k]) && std::isnan(y[k]))));

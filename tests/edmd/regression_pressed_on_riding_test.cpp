@@ -101,3 +101,28 @@ TEST_CASE("regression: ε = 0 beads settling on riding ones keep every invariant
   CHECK(deepest <= kTolerance);
   CHECK(sim.counters().tc_pair > 1000);  // the pressed contacts were there
 }
+
+// What came after the fix: the collision-angle statistics (Fig. 4) must know which pair
+// collisions had a bead held by its plate, whose energy ratio is not the two-bead law's.
+TEST_CASE("regression: collisions with a riding bead are flagged held, and only those", "[regression]") {
+  struct Tally : Observer {
+    bool wants_pairs() const override { return true; }
+    void on_pair(const PairCollision& c) override {
+      ++all;
+      held += c.held;
+      // A held bead's vertical velocity is its plate's, untouched by the collision.
+      if (c.held) unchanged_vz += c.vi_before[2] == c.vi_after[2] || c.vj_before[2] == c.vj_after[2];
+    }
+    std::int64_t all = 0, held = 0, unchanged_vz = 0;
+  } tally;
+  Simulation sim(two_beads(0.5), leaning_pair());
+  sim.add_observer(&tally);
+  REQUIRE(sim.run_until(0.1) == RunStatus::Completed);
+  INFO(sim.report());
+  CHECK(tally.all == sim.counters().pair);
+  CHECK(tally.held == sim.counters().held_pair);
+  CHECK(tally.held > 0);
+  CHECK(tally.unchanged_vz == tally.held);
+  // Bead 1 first falls onto bead 0 before bead 0 has landed: some collisions are free.
+  CHECK(tally.held < tally.all);
+}

@@ -255,7 +255,7 @@ TEST_CASE("simulate: a tiny scene writes extended XYZ, CSVs with full headers an
   CHECK_THAT(seg, Contains("# species.B.beads = 50\n"));
   CHECK_THAT(seg, Contains("# pairs.AB = 0.7\n"));
   CHECK_THAT(seg, Contains("\nt,S,S_error,S_relabelled,S_relabelled_error,L,L_error,L_runs\n"));
-  CHECK_THAT(read_all(out / "collision_angles.csv"), Contains("\npair,bin,theta,theta_deg,count,density,eps_eff\nA-A,0,"));
+  CHECK_THAT(read_all(out / "collision_angles.csv"), Contains("\npair,bin,theta,theta_deg,count,held,density,eps_eff\nA-A,0,"));
   CHECK_THAT(read_all(out / "plate_phases.csv"), Contains("\nspecies,plate,bin,phase,count,density\nA,bottom,0,"));
   CHECK_THAT(read_all(out / "mobility.csv"), Contains("\nwindow,psi,mobility,mobility_error,samples\nearly,"));
   CHECK_THAT(read_all(out / "segregation_fit.csv"), Contains("\nrun,seed,exponent,exponent_error,prefactor,points,"
@@ -283,6 +283,7 @@ BB = 0.0
 AB = 0.0
 [run]
 t_end = 0.02
+runs = 2
 [output]
 dir = "results"
 )");
@@ -292,6 +293,32 @@ dir = "results"
   CHECK_THAT(r.out, Contains("  note: TC made "));
   CHECK_THAT(r.out, Contains("% of the pair collisions elastic: beads pressed on one another"));
   CHECK_THAT(r.out, Contains("invariant checks: "));
+  // Collisions with a riding bead: the summary's count is the sum of events.csv's column
+  // over both runs (the summary's sum once left a counter out).
+  const std::string events = read_all(ws.dir() / "results" / "events.csv");
+  const auto header = events.find("\nrun,");
+  REQUIRE(header != std::string::npos);
+  std::istringstream rows(events.substr(header + 1));
+  std::string line;
+  std::getline(rows, line);
+  std::vector<std::string> names;
+  for (std::istringstream h(line); std::getline(h, line, ',');) names.push_back(line);
+  const auto column = std::find(names.begin(), names.end(), "held_pair") - names.begin();
+  REQUIRE(column < std::ptrdiff_t(names.size()));
+  std::int64_t held = 0;
+  int runs = 0;
+  while (std::getline(rows, line)) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (std::ptrdiff_t k = 0; k <= column; ++k) std::getline(cells, cell, ',');
+    held += std::stoll(cell);
+    ++runs;
+  }
+  CHECK(runs == 2);
+  CHECK(held > 0);
+  std::string digits = std::to_string(held), grouped;  // the summary groups thousands with commas
+  for (std::size_t k = 0; k < digits.size(); ++k) grouped += (k > 0 && (digits.size() - k) % 3 == 0 ? "," : "") + digits.substr(k, 1);
+  CHECK_THAT(r.out, Contains("rides on a plate, " + grouped + " pair collisions with a riding bead"));
 }
 
 TEST_CASE("simulate: a scene typo is exit 2 with file:line and key, and nothing is written") {

@@ -199,10 +199,7 @@ struct RunTotals {
 
 edmd::Counters sum(const edmd::Counters& a, const edmd::Counters& b) {
   edmd::Counters c = a;
-  c.pair += b.pair, c.bottom += b.bottom, c.top += b.top, c.cell += b.cell, c.liftoff += b.liftoff;
-  c.recheck += b.recheck, c.stale += b.stale, c.tc_pair += b.tc_pair, c.tc_plate += b.tc_plate;
-  c.ride_starts += b.ride_starts, c.contact_failures += b.contact_failures;
-  return c;
+  return c += b;
 }
 
 void check_invariants(const SimulateScene& scene, SimulateState& state, const edmd::Simulation& sim) {
@@ -342,8 +339,9 @@ void print_summary(const SimulateScene& scene, const SimulateState& state, const
              collisions / wall, format_duration(totals.wall),
              totals.resumed ? fmt::format(" since the resume ({} in all)", format_duration(state.wall_before + totals.wall))
                             : "");
-  fmt::print("  TC model: {} pair and {} plate collisions made elastic; {} rides on a plate\n", count(c.tc_pair),
-             count(c.tc_plate), count(c.ride_starts));
+  fmt::print("  TC model: {} pair and {} plate collisions made elastic; {} rides on a plate, {} pair collisions "
+             "with a riding bead\n",
+             count(c.tc_pair), count(c.tc_plate), count(c.ride_starts), count(c.held_pair));
   // Most collisions elastic by TC: beads pressed on one another, which is what a slow run
   // of such a scene spends its events on; say so rather than leave the user guessing.
   if (c.pair > 0 && 2 * c.tc_pair > c.pair)

@@ -18,7 +18,7 @@ namespace syncseg::tools {
 namespace {
 
 constexpr char kMagic[16] = {'S', 'Y', 'N', 'C', 'S', 'E', 'G', '-', 'S', 'I', 'M', '-', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: Counters gained held_pair
 
 void write_all(int fd, const char* data, std::size_t size, const fs::path& path) {
   while (size > 0) {

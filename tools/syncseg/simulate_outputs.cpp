@@ -222,14 +222,15 @@ void write_simulate_outputs(const SimulateScene& scene, const SimulateState& sta
                   with_columns(metadata, "run (1-based), seed, t_end; events by type: pair (bead-bead collisions), "
                                          "bottom, top (plate impacts), cell (cell crossings), liftoff, recheck (riding "
                                          "horizons), stale (invalidated predictions); tc_pair, tc_plate: collisions "
-                                         "made elastic by the TC model; ride_starts; contact_failures (should be 0)"),
+                                         "made elastic by the TC model; ride_starts; held_pair: pair collisions with a "
+                                         "bead riding a plate; contact_failures (should be 0)"),
                   {"run", "seed", "t_end", "events", "collisions", "pair", "bottom", "top", "cell", "liftoff",
-                   "recheck", "stale", "tc_pair", "tc_plate", "ride_starts", "contact_failures"});
+                   "recheck", "stale", "tc_pair", "tc_plate", "ride_starts", "held_pair", "contact_failures"});
     for (std::size_t r = 0; r < state.completed.size(); ++r) {
       const auto& rec = state.completed[r];
       const auto& c = rec.counters;
       csv.row(r + 1, rec.seed, rec.time, c.events(), c.collisions(), c.pair, c.bottom, c.top, c.cell, c.liftoff,
-              c.recheck, c.stale, c.tc_pair, c.tc_plate, c.ride_starts, c.contact_failures);
+              c.recheck, c.stale, c.tc_pair, c.tc_plate, c.ride_starts, c.held_pair, c.contact_failures);
     }
     csv.close();
   }
@@ -262,10 +263,12 @@ void write_simulate_outputs(const SimulateScene& scene, const SimulateState& sta
     CsvWriter csv(batch.stage("collision_angles.csv"),
                   with_columns(metadata, "pair: the two species; bin; theta: bin centre, the angle between the "
                                          "horizontal plane and the line of centres (rad), theta_deg (degrees); count: "
-                                         "collisions of that pair in the bin (all runs, t >= start); density: count / "
-                                         "(total of the pair x bin width), 1/rad; eps_eff: mean ratio of the pair's "
-                                         "horizontal kinetic energy after / before (nan: no collision)"),
-                  {"pair", "bin", "theta", "theta_deg", "count", "density", "eps_eff"});
+                                         "collisions of that pair in the bin (all runs, t >= start); held: of count, those "
+                                         "with a bead riding a plate (the plate takes part of the impulse); density: "
+                                         "count / (total of the pair x bin width), 1/rad; eps_eff: mean ratio of the "
+                                         "pair's horizontal kinetic energy after / before over the collisions not held "
+                                         "(nan: none)"),
+                  {"pair", "bin", "theta", "theta_deg", "count", "held", "density", "eps_eff"});
     std::vector<Curve> density, effective;
     int last_bin = 0;  // the x range ends a little past the last collision
     for (const auto& [a, b] : pairs) {
@@ -285,10 +288,11 @@ void write_simulate_outputs(const SimulateScene& scene, const SimulateState& sta
       for (int k = 0; k < obs.bins(); ++k) {
         const double dens = total > 0 ? double(counts[std::size_t(k)]) / (double(total) * width) : kNaN;
         csv.row(pair_label(scene, a, b), k, obs.bin_centre(k), obs.bin_centre(k) * kDegree, counts[std::size_t(k)],
-                dens, eff[std::size_t(k)]);
+                obs.held(p)[std::size_t(k)], dens, eff[std::size_t(k)]);
         d.points.emplace_back(obs.bin_centre(k) * kDegree, dens / kDegree);
         // The inset shows the bins with enough collisions for a mean (the CSV has them all).
-        const bool enough = double(counts[std::size_t(k)]) >= std::max(10.0, 1e-4 * double(total));
+        const double free = double(counts[std::size_t(k)] - obs.held(p)[std::size_t(k)]);
+        const bool enough = free >= std::max(10.0, 1e-4 * double(total));
         e.points.emplace_back(obs.bin_centre(k) * kDegree, enough ? eff[std::size_t(k)] : kNaN);
       }
       density.push_back(std::move(d));
@@ -458,8 +462,9 @@ std::vector<std::string> observer_summary(const SimulateScene& scene, const Simu
     std::vector<std::string> parts;
     for (const auto& [a, b] : species_pairs(scene.species_count())) {
       const std::size_t p = obs.pair_index(a, b);
-      parts.push_back(fmt::format("{} {:.2f}° (n = {})", pair_label(scene, a, b), obs.mean_angle(p) * kDegree,
-                                  obs.total(p)));
+      const std::int64_t held = obs.total_held(p);
+      parts.push_back(fmt::format("{} {:.2f}° (n = {}{})", pair_label(scene, a, b), obs.mean_angle(p) * kDegree,
+                                  obs.total(p), held ? fmt::format(", {} with a riding bead", held) : ""));
     }
     lines.push_back(fmt::format("collision angles (t >= {}): mean θ {}", format_number(scene.collision_angles->start),
                                 join(parts)));

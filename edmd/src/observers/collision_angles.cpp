@@ -22,6 +22,7 @@ CollisionAngleObserver::CollisionAngleObserver(std::size_t species, CollisionAng
   counts_.assign(pairs, std::vector<std::int64_t>(std::size_t(options_.bins), 0));
   eff_sum_.assign(pairs, std::vector<double>(std::size_t(options_.bins), 0.0));
   eff_n_ = counts_;
+  held_ = counts_;
   angle_sum_.assign(pairs, 0.0);
 }
 
@@ -41,6 +42,10 @@ void CollisionAngleObserver::on_pair(const PairCollision& c) {
   const int k = std::clamp(int(theta / (0.5 * std::numbers::pi) * options_.bins), 0, options_.bins - 1);
   ++counts_[p][std::size_t(k)];
   angle_sum_[p] += theta;
+  if (c.held) {
+    ++held_[p][std::size_t(k)];
+    return;
+  }
   const auto horizontal = [](const double* v) { return v[0] * v[0] + v[1] * v[1]; };
   const double before = horizontal(c.vi_before) + horizontal(c.vj_before);
   const double after = horizontal(c.vi_after) + horizontal(c.vj_after);
@@ -63,6 +68,12 @@ std::int64_t CollisionAngleObserver::total(std::size_t pair) const {
   return n;
 }
 
+std::int64_t CollisionAngleObserver::total_held(std::size_t pair) const {
+  std::int64_t n = 0;
+  for (auto c : held_[pair]) n += c;
+  return n;
+}
+
 double CollisionAngleObserver::mean_angle(std::size_t pair) const {
   const std::int64_t n = total(pair);
   return n ? angle_sum_[pair] / double(n) : std::numeric_limits<double>::quiet_NaN();
@@ -73,6 +84,7 @@ void CollisionAngleObserver::save(std::ostream& out) const {
     put_vec(out, counts_[p]);
     put_vec(out, eff_sum_[p]);
     put_vec(out, eff_n_[p]);
+    put_vec(out, held_[p]);
   }
   put_vec(out, angle_sum_);
 }
@@ -83,6 +95,7 @@ void CollisionAngleObserver::load(std::istream& in) {
     get_vec_sized(in, counts_[p], {bins}, "collision-angle histogram");
     get_vec_sized(in, eff_sum_[p], {bins}, "effective-restitution sums");
     get_vec_sized(in, eff_n_[p], {bins}, "effective-restitution counts");
+    get_vec_sized(in, held_[p], {bins}, "held-collision histogram");
   }
   get_vec_sized(in, angle_sum_, {pairs}, "collision-angle sums");
 }

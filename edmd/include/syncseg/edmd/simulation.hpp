@@ -62,6 +62,9 @@ struct PairCollision {
   double vi_after[3] = {0, 0, 0}, vj_after[3] = {0, 0, 0};
   double restitution = 0.0;      ///< ε used (1 when the TC model acted)
   bool tc_acted = false;
+  /// A bead rode a plate, which took the vertical part of its impulse: the pair's
+  /// horizontal energy ratio is then not the two-bead collision law's.
+  bool held = false;
 };
 
 struct PlateImpact {
@@ -99,19 +102,28 @@ struct Counters {
   std::int64_t stale = 0;     ///< popped events invalidated by a partner's collision
   std::int64_t tc_pair = 0, tc_plate = 0;  ///< TC model interventions
   std::int64_t ride_starts = 0;
+  std::int64_t held_pair = 0;  ///< pair collisions with a bead riding a plate (held by it)
   std::int64_t contact_failures = 0;  ///< core solver gave up (should stay 0)
   std::int64_t crowded = 0;  ///< beads that entered a cell whose slots were full (a slower scan path)
   std::int64_t events() const noexcept { return pair + bottom + top + cell + liftoff + recheck + stale; }
+  /// The sum over runs (every field: a new counter is summed without touching the callers).
+  Counters& operator+=(const Counters& o) noexcept {
+    pair += o.pair, bottom += o.bottom, top += o.top, cell += o.cell, liftoff += o.liftoff, recheck += o.recheck;
+    stale += o.stale, tc_pair += o.tc_pair, tc_plate += o.tc_plate, ride_starts += o.ride_starts;
+    held_pair += o.held_pair, contact_failures += o.contact_failures, crowded += o.crowded;
+    return *this;
+  }
   /// Collisions and impacts (what changes a velocity), the rate quoted in benchmarks.
   std::int64_t collisions() const noexcept { return pair + bottom + top; }
 };
+static_assert(sizeof(Counters) == 13 * sizeof(std::int64_t), "a new counter must be summed in operator+=");
 
 struct InvariantReport {
   double max_overlap = 0.0;          ///< deepest bead-bead overlap (diameters)
   double max_plate_penetration = 0.0;
   std::int64_t overlaps = 0;         ///< pairs overlapping beyond the tolerance
   std::int64_t outside = 0;          ///< beads beyond a plate beyond the tolerance
-  std::int64_t missed = 0;           ///< beads whose fresh prediction is earlier than the queue's next event
+  std::int64_t missed = 0;           ///< beads with a fresh pair or plate prediction earlier than the queue's next event
                                      ///< (but a pressed contact with a riding bead: its overlap is checked)
   bool ok() const noexcept { return overlaps == 0 && outside == 0 && missed == 0; }
   std::string report() const;
@@ -217,6 +229,13 @@ class Simulation {
 
   // Predictions, from bead i's state `self` at now; they write into `p` only.
   void predict_pairs(std::uint32_t i, const Bead& self, Pending& p) const;
+  // The cells around bead i's (9 in the bilayer, 27 in the cube); returns their count.
+  int neighbourhood(std::uint32_t i, int* cells) const noexcept;
+  // The contact time of bead i (state `self` at now, |v|_1 = speed) with bead j, as a scan
+  // predicts it (`straight`: no bead rides); kNever for a riding pair with nothing before
+  // `again`, when it is to be looked at again.
+  double pair_time(std::uint32_t i, const Bead& self, double speed, std::uint32_t j, bool straight,
+                   double& again) const;
   void scan_cell(std::uint32_t i, const Bead& self, int cell, Pending& p) const;
   void scan_cells(std::uint32_t i, const Bead& self, const int* cells, int count, Pending& p) const;
   // The earliest straight-line contact of bead `self` (state a) with the listed beads,
