@@ -87,13 +87,16 @@ BasinResult sample_basin(const OrbitParams& params, const Orbit& primary, double
 
   for (int i = 0; i < options.velocity_samples; ++i)
     for (int j = 0; j < options.phase_samples; ++j) {
-      const double phase = kTwoPi * (j + jitter(rng)) / options.phase_samples;
+      // The phase the engine will see: the instant's own, not the one asked for (they differ
+      // by a rounding, which could put the start a hair below the plate).
+      const core::Instant start = core::Instant::from_phase(kTwoPi * (j + jitter(rng)) / options.phase_samples);
+      const double phase = start.phase();
       const double v_rel = options.velocity_span * v_scale * (i + jitter(rng)) / options.velocity_samples;
       const double u = plates.velocity(phase);
       const double incoming = u - std::max(v_rel, 1e-9 * v_scale);
       const double leaving = (1.0 + params.restitution) * u - params.restitution * incoming;
       core::BeadState state =
-          engine.flying(plates.contact_height(core::Plate::Bottom, phase), leaving, core::Instant::from_phase(phase));
+          engine.flying(plates.contact_height(core::Plate::Bottom, phase), leaving, start);
       const core::RunSummary transient = engine.run(state, result.transient_periods);
       Attractor verdict = Attractor::Undetermined;
       if (transient.status == core::RunStatus::RidingForever) {

@@ -15,3 +15,5 @@ syncseg_add_test(ps_regression_unique_pitchfork_kind_test
                  SOURCES regression_unique_pitchfork_kind_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
 syncseg_add_test(ps_regression_orbits_near_pole_test
                  SOURCES regression_orbits_near_pole_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_basin_start_below_plate_test
+                 SOURCES regression_basin_start_below_plate_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)

@@ -263,6 +263,33 @@ TEST_CASE("simulate: a tiny scene writes extended XYZ, CSVs with full headers an
   CHECK_THAT(read_all(out / "events.csv"), Contains("\nrun,seed,t_end,events,collisions,pair,bottom,top,cell,"));
 }
 
+TEST_CASE("simulate: a run too short for a figure leaves it out with a note and keeps the rest") {
+  // t_end = 0.005: one segregation sample (t = 0, no L on log axes yet) and an angle window
+  // that starts after the end. gnuplot refused such figures and the whole run was lost.
+  if (!have_gnuplot()) return;  // without gnuplot no figure is drawn at all
+  const Workspace ws("simulate_short");
+  std::string scene = kTinyScene;
+  const std::string bins = "[observe.collision_angles]\nbins = 18\n";
+  REQUIRE(scene.find(bins) != std::string::npos);
+  scene.replace(scene.find(bins), bins.size(), bins + "start = 1\n");
+  ws.write("tiny.toml", scene);
+  const Result r = ws.run("simulate tiny.toml -q --t-end 0.005");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.err, Contains("note: segregation.png not drawn: nothing to plot (no sample with a characteristic length"));
+  CHECK_THAT(r.err, Contains("note: collision_angles.png not drawn: nothing to plot (no pair collision at t >= "
+                             "observe.collision_angles.start = 1)"));
+  const fs::path out = ws.dir() / "results";
+  CHECK_FALSE(fs::exists(out / "segregation.png"));
+  CHECK_FALSE(fs::exists(out / "collision_angles.png"));
+  for (const char* name : {"segregation.csv", "collision_angles.csv", "plate_phases.csv", "final.xyz"}) {
+    INFO(name);
+    CHECK(fs::exists(out / name));
+  }
+  CHECK(fs::file_size(out / "plate_phases_A.png") > 1000);  // what has data is still drawn
+  for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string()[0] != '.');
+}
+
 TEST_CASE("simulate: a run spent on pressed contacts says so in its summary") {
   // ε = 0 with the plates below g (Γω² = 493 < 980): beads land on riding beads and stay
   // pressed on them; TC makes nearly every pair collision elastic.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -80,6 +81,16 @@ void render(OutputBatch& batch, const std::optional<std::filesystem::path>& gnup
             const std::string& base, const std::string& script) {
   if (!gnuplot || !fig.enabled) return;
   render_figure(batch, *gnuplot, base, script, fig.figure.keep_script);
+}
+
+// A figure with nothing to plot (a run too short for its observable, or an observable that
+// starts after the end) is left out with a note; gnuplot would refuse it and lose the run.
+// Its CSV is written all the same.
+bool nothing_to_plot(const std::optional<std::filesystem::path>& gnuplot, const FigureRequestOptions& fig,
+                     const std::string& base, bool has_data, const std::string& why) {
+  if (!gnuplot || !fig.enabled || has_data) return false;
+  std::cerr << fmt::format("note: {}.png not drawn: nothing to plot ({})\n", base, why);
+  return true;
 }
 
 std::string physics_title(const SimulateScene& scene) {
@@ -251,7 +262,8 @@ void write_simulate_outputs(const SimulateScene& scene, const SimulateState& sta
     const std::string title = fmt::format("{}: x-y projections, {} dark, {} white; {}", scene.name,
                                           scene.species_name(0), n_species > 1 ? scene.species_name(1) : "-",
                                           physics_title(scene));
-    render(batch, gnuplot, scene.snapshots->figure, "snapshots",
+    if (!nothing_to_plot(gnuplot, scene.snapshots->figure, "snapshots", !panels.empty(), "no snapshot time was reached"))
+      render(batch, gnuplot, scene.snapshots->figure, "snapshots",
            projection_script(scene.snapshots->figure.figure, "snapshots.png", title, scene.system.box,
                              scene.system.restitution.species, panels, int(scene.snapshots->columns)));
   }
@@ -301,7 +313,12 @@ void write_simulate_outputs(const SimulateScene& scene, const SimulateState& sta
     csv.close();
     const std::string title = fmt::format("{}: collision angles for t >= {} ({}); inset: ε_eff(θ) in bins of >= max(10, 1e-4 n) collisions", scene.name,
                                           format_number(scene.collision_angles->start), physics_title(scene));
-    render(batch, gnuplot, scene.collision_angles->figure, "collision_angles",
+    std::int64_t collisions = 0;
+    for (const auto& [a, b] : pairs) collisions += obs.total(obs.pair_index(a, b));
+    if (!nothing_to_plot(gnuplot, scene.collision_angles->figure, "collision_angles", collisions > 0,
+                         fmt::format("no pair collision at t >= observe.collision_angles.start = {}",
+                                     format_number(scene.collision_angles->start))))
+      render(batch, gnuplot, scene.collision_angles->figure, "collision_angles",
            collision_angle_script(scene.collision_angles->figure.figure, "collision_angles.png", title, density,
                                   effective, theta_max));
   }
@@ -337,7 +354,13 @@ void write_simulate_outputs(const SimulateScene& scene, const SimulateState& sta
       const std::string title = fmt::format("{}: plate phases at the impacts of {} (ε = {}) for t >= {}; {}", scene.name,
                                             scene.species_name(s), format_number(scene.system.restitution.plate[s]),
                                             format_number(scene.plate_phases->start), physics_title(scene));
-      render(batch, gnuplot, scene.plate_phases->figure, base,
+      bool impacts = false;
+      for (const auto& c : curves)
+        for (const auto& pt : c.points) impacts = impacts || std::isfinite(pt.second);
+      if (!nothing_to_plot(gnuplot, scene.plate_phases->figure, base, impacts,
+                           fmt::format("no impact of {} at t >= observe.plate_phases.start = {}", scene.species_name(s),
+                                       format_number(scene.plate_phases->start))))
+        render(batch, gnuplot, scene.plate_phases->figure, base,
              plate_phase_script(scene.plate_phases->figure.figure, base + ".png", title, curves));
     }
     csv.close();
@@ -427,7 +450,12 @@ void write_simulate_outputs(const SimulateScene& scene, const SimulateState& sta
     }
     const std::string verdict = fmt::format("{} ({} of {} runs)", agg.segregated ? "segregated" : "mixed",
                                             agg.segregated_runs, runs);
-    render(batch, gnuplot, scene.segregation->figure, "segregation",
+    // (Log axes: only t > 0 and L > 0 can be drawn.)
+    const bool lengths = std::any_of(points.begin(), points.end(),
+                                     [](const ErrorPoint& q) { return q.x > 0.0 && q.y > 0.0 && std::isfinite(q.y); });
+    if (!nothing_to_plot(gnuplot, scene.segregation->figure, "segregation", lengths,
+                         "no sample with a characteristic length yet: the run is shorter than the observable needs"))
+      render(batch, gnuplot, scene.segregation->figure, "segregation",
            length_script(scene.segregation->figure.figure, "segregation.png",
                          fmt::format("{}: characteristic length over {} run(s): {}; {}", scene.name, runs, verdict,
                                      physics_title(scene)),
@@ -439,7 +467,11 @@ void write_simulate_outputs(const SimulateScene& scene, const SimulateState& sta
       early.push_back({agg.mobility_centres[b], agg.mobility[0][b], agg.mobility_error[0][b]});
       late.push_back({agg.mobility_centres[b], agg.mobility[1][b], agg.mobility_error[1][b]});
     }
-    render(batch, gnuplot, scene.segregation->figure, "mobility",
+    const auto finite = [](const ErrorPoint& q) { return std::isfinite(q.y); };
+    if (!nothing_to_plot(gnuplot, scene.segregation->figure, "mobility",
+                         std::any_of(early.begin(), early.end(), finite) || std::any_of(late.begin(), late.end(), finite),
+                         "no mobility sample in the early or late window"))
+      render(batch, gnuplot, scene.segregation->figure, "mobility",
            mobility_script(scene.segregation->figure.figure, "mobility.png",
                            fmt::format("{}: mobility against the local order parameter; {}", scene.name,
                                        physics_title(scene)),
