@@ -105,6 +105,21 @@ TEST_CASE("flag values are range-checked with the scene's messages") {
   CHECK_THAT(unknown.err, Contains("--gama"));
 }
 
+TEST_CASE("an empty flag value or an unknown subcommand is refused, naming it") {
+  const Workspace ws("emptyflag");
+  // CLI11 alone would read "" as 0.
+  const Result empty = ws.run("bounce --gamma '' -q");
+  CHECK(empty.status == 2);
+  CHECK(empty.err == "syncseg: empty value for --gamma (give a value, or leave the flag out)\n");
+  const Result equals = ws.run("bounce --gamma= -q");
+  CHECK(equals.status == 2);
+  CHECK(equals.err == "syncseg: empty value for --gamma (give a value, or leave the flag out)\n");
+  const Result unknown = ws.run("bounse");
+  CHECK(unknown.status == 2);
+  CHECK_THAT(unknown.err, StartsWith("syncseg: unknown subcommand 'bounse' (did you mean 'bounce'?); the subcommands: "));
+  CHECK_FALSE(fs::exists(ws.dir() / "out"));
+}
+
 TEST_CASE("a run that fails (here: gnuplot) exits 1 and leaves no files") {
   const Workspace ws("gnuplot");
   fs::create_directories(ws.dir() / "bin");

@@ -190,6 +190,10 @@ TEST_CASE("window: bad input exits 2 with one line and writes nothing") {
   CHECK(count.status == 2);
   CHECK_THAT(count.err, StartsWith("--eps: 1 value for the scene's 2 species (A, B)"));
 
+  const Result both = ws.run("window --attractor --no-attractor");
+  CHECK(both.status == 2);
+  CHECK_THAT(both.err, Contains("--attractor: At Most 1 required but received 2"));
+
   const Result one = ws.run("window --eps 0.5 --H 0.5 --f 50 --g 980 --out x --csv --gamma-range 1");
   CHECK(one.status == 2);
   CHECK_THAT(one.err, StartsWith("--gamma-range: expected two numbers LOW,HIGH, got 1"));
@@ -279,6 +283,17 @@ TEST_CASE("windows-map: the CSV alone without figures and bad axis values exit 2
   const Result observe = ws.run("windows-map --observe figur");
   CHECK(observe.status == 2);
   CHECK_THAT(observe.err, StartsWith("--observe: 'figur' is not an observable (did you mean 'figure'?)"));
+  // Flags that would be ignored beside --values, and an eps axis over two species (whose
+  // columns would be copies of one), are refused.
+  const Result both = ws.run("windows-map --values 10,20 --range 10,1000,3");
+  CHECK(both.status == 2);
+  CHECK_THAT(both.err, Contains("--values excludes --range"));
+  const Result spacing = ws.run("windows-map --values 10,20 --spacing log");
+  CHECK(spacing.status == 2);
+  CHECK_THAT(spacing.err, Contains("--values excludes --spacing"));
+  const Result eps_axis = ws.run("windows-map " + scene_path("fig7_map.toml") + " --axis eps --values 0.5,0.6");
+  CHECK(eps_axis.status == 2);
+  CHECK_THAT(eps_axis.err, StartsWith("--axis: key 'axis.name' = \"eps\" needs one species: the scene has 2"));
   CHECK_FALSE(fs::exists(ws.dir() / "out"));
 }
 

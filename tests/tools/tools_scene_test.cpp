@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <string>
 
 #include "syncseg/bounce_scene.hpp"
@@ -99,6 +100,11 @@ TEST_CASE("a TOML syntax error gives file:line") {
 TEST_CASE("a missing scene file is reported with its name") {
   CHECK_THROWS_WITH(SceneDocument::from_file("/nonexistent/scene.toml"),
                     StartsWith("/nonexistent/scene.toml: cannot open scene file"));
+}
+
+TEST_CASE("a directory given as the scene is refused, not run with the defaults") {
+  const auto dir = std::filesystem::temp_directory_path();
+  CHECK_THROWS_WITH(SceneDocument::from_file(dir), dir.string() + ": is a directory, not a scene file");
 }
 
 TEST_CASE("flags override scene values and own the messages about them") {

@@ -358,6 +358,20 @@ TEST_CASE("simulate: a scene typo is exit 2 with file:line and key, and nothing 
   CHECK_FALSE(fs::exists(ws.dir() / "out"));
 }
 
+TEST_CASE("simulate: intervals too short to run and a checkpoint that is never written are refused") {
+  const Workspace ws("simulate_intervals");
+  ws.write("checks.toml", "[system]\nbeads = 100\nbox = 12\n[run]\nt_end = 0.5\ninvariant_checks = 1e-12\n");
+  const Result checks = ws.run("simulate checks.toml -q");
+  CHECK(checks.status == 2);
+  CHECK(checks.err == "checks.toml:6: key 'run.invariant_checks' = 1e-12 is out of range: allowed 0 (the default) or "
+                      ">= run.t_end / 1e6 = 5e-07\n");
+  ws.write("nock.toml", "[system]\nbeads = 100\nbox = 12\n[run]\nt_end = 0.5\ncheckpoints = false\n");
+  const Result keep = ws.run("simulate nock.toml -q --keep-checkpoint");
+  CHECK(keep.status == 2);
+  CHECK_THAT(keep.err, StartsWith("--keep-checkpoint: key 'run.keep_checkpoint' = true needs run.checkpoints = true"));
+  CHECK_FALSE(fs::exists(ws.dir() / "out"));
+}
+
 TEST_CASE("simulate: --resume needs a checkpoint of the same scene") {
   const Workspace ws("simulate_resume_refusals");
   ws.write("tiny.toml", kTinyScene);

@@ -1,8 +1,12 @@
 #include "syncseg/cli.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "syncseg/errors.hpp"
 #include "syncseg/text.hpp"
@@ -23,10 +27,34 @@ std::string command_path(const CLI::App& app) {
   return path;
 }
 
+// What CLI11 lets through or words badly: an empty value ("--gamma ''" or "--gamma=") would
+// convert to 0, and an unknown subcommand is reported as a missing one.
+void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
+  for (int k = 1; k < argc; ++k) {
+    const std::string arg = argv[k];
+    if (arg.empty())
+      throw InputError(fmt::format("{}: empty value{} (give a value, or leave the flag out)", app.get_name(),
+                                   k > 1 && argv[k - 1][0] == '-' ? fmt::format(" for {}", argv[k - 1]) : ""));
+    if (arg.rfind("--", 0) == 0 && arg.back() == '=')
+      throw InputError(fmt::format("{}: empty value for {} (give a value, or leave the flag out)", app.get_name(),
+                                   arg.substr(0, arg.size() - 1)));
+  }
+  if (argc >= 2 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      const std::string guess = closest_match(argv[1], names);
+      throw InputError(fmt::format("{}: unknown subcommand '{}'{}; the subcommands: {}", app.get_name(), argv[1],
+                                   guess.empty() ? "" : " (did you mean '" + guess + "'?)", join(names)));
+    }
+  }
+}
+
 }  // namespace
 
 int run_app(CLI::App& app, int argc, const char* const* argv) {
   try {
+    check_arguments(app, argc, argv);
     app.parse(argc, argv);
     return int(ExitCode::Ok);
   } catch (const CLI::ParseError& e) {

@@ -362,6 +362,7 @@ void register_fig3(CLI::App& app, const Invocation& invocation) {
   flags->beads_opt = sub->add_option("--beads", flags->beads, "histogram.beads: initial conditions per Gamma");
   flags->attractor_opt = sub->add_flag("--attractor,!--no-attractor", flags->attractor,
                                        "attractor.enabled: also mark the unique-attractor ends");
+  flags->attractor_opt->multi_option_policy(CLI::MultiOptionPolicy::Throw);  // "--attractor --no-attractor": say which
   flags->no_figure_opt = sub->add_flag("--no-figure", flags->no_figure, "skip the PNG even if the scene asks for it");
   flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
   sub->add_flag("-q,--quiet", flags->quiet, "no progress line on stderr");

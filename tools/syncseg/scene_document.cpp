@@ -72,6 +72,10 @@ SceneDocument SceneDocument::from_file(const std::filesystem::path& file) {
   SceneDocument doc;
   doc.file_ = file;
   doc.source_name_ = file.string();
+  // A directory opens as an empty stream: it would run the defaults under its name.
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(fmt::format("{}: is a directory, not a scene file", doc.source_name_));
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open scene file: {}", doc.source_name_, std::strerror(errno)));
   std::ostringstream text;

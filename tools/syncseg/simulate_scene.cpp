@@ -371,6 +371,16 @@ SimulateScene read_simulate_scene(const SceneDocument& doc) {
     doc.fail("run.checkpoint", fmt::format("key 'run.checkpoint' = \"{}\" is a directory: allowed a file path", ck));
   const double ic = doc.number("run.invariant_checks");
   scene.invariant_interval = ic > 0.0 ? ic : scene.t_end / 10.0;
+  // Each check or checkpoint visits every bead: more than this many per run is a typo, not
+  // a run (1e-12 would take days), so it is refused before the run starts.
+  constexpr double kMaxPerRun = 1e6;
+  for (const auto& [key, interval] : {std::pair{"run.invariant_checks", ic}, std::pair{"run.checkpoint_interval", ci}})
+    if (interval > 0.0 && scene.t_end / interval > kMaxPerRun)
+      doc.fail_out_of_range(key, format_number(interval),
+                            fmt::format("0 (the default) or >= run.t_end / 1e6 = {:.3g}", scene.t_end / kMaxPerRun));
+  if (scene.keep_checkpoint && !scene.write_checkpoints)
+    doc.fail("run.keep_checkpoint", "key 'run.keep_checkpoint' = true needs run.checkpoints = true: no checkpoint is "
+                                    "written to keep");
   scene.invariant_tolerance = doc.number("run.invariant_tolerance");
 
   // Observers.

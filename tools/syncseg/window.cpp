@@ -389,6 +389,7 @@ void register_window(CLI::App& app, const Invocation& invocation) {
   flags->range.add_to(sub);
   flags->attractor_opt = sub->add_flag("--attractor,!--no-attractor", flags->attractor,
                                        "attractor.enabled: compute the unique-attractor level (default on)");
+  flags->attractor_opt->multi_option_policy(CLI::MultiOptionPolicy::Throw);  // "--attractor --no-attractor": say which
   flags->csv_opt = sub->add_flag("--csv", flags->csv, "output.csv: also write <output.dir>/windows.csv");
   flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
   sub->add_flag("--json", flags->json, "print a JSON document on stdout instead of the text report");

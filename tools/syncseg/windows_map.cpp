@@ -563,6 +563,10 @@ void run_map(const MapFlags& flags, const Invocation& invocation) {
   const ps::OrbitParams base = read_orbit_params(doc);
   const auto species = read_ps_species(doc, base);
   const AxisSpec axis = read_axis(doc, base);
+  // The eps axis sets every species' restitution: several species would be copies of one.
+  if (axis.axis == ps::MapAxis::Restitution && species.size() > 1)
+    doc.fail("axis.name", fmt::format("key 'axis.name' = \"eps\" needs one species: the scene has {} ([species.*]); "
+                                      "the axis sets every species' restitution", species.size()));
   for (const auto& s : species)
     for (const double x : axis.values) {
       ps::OrbitParams p = with_restitution(base, s.restitution);
@@ -629,12 +633,14 @@ void register_windows_map(CLI::App& app, const Invocation& invocation) {
                   "scene file (TOML), e.g. data/scenes/fig7_map.toml or closed_forms.toml; see --scene-keys");
   flags->physics.add_to(sub);
   flags->range.add_to(sub);
-  flags->axis_opt = sub->add_option("--axis", flags->axis, "axis.name: f, H or g");
+  flags->axis_opt = sub->add_option("--axis", flags->axis, "axis.name: f, H, g or eps (eps: one species)");
   flags->values_opt = sub->add_option("--values", flags->values, "axis.values: the axis values (comma-separated; spacing = list)")
                           ->delimiter(',');
   flags->axis_range_opt = sub->add_option("--range", flags->axis_range, "axis.from,axis.to,axis.count (log spacing unless --spacing linear)")
                               ->delimiter(',');
   flags->spacing_opt = sub->add_option("--spacing", flags->spacing, "axis.spacing: log, linear or list");
+  // --values is a list: a range or a spacing beside it would be ignored.
+  flags->values_opt->excludes(flags->axis_range_opt)->excludes(flags->spacing_opt);
   flags->observe_opt = sub->add_option("--observe", flags->observe, "add outputs: figure, closed_form_error (comma-separated)")
                            ->delimiter(',');
   flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
