@@ -62,9 +62,9 @@ constexpr std::int64_t kReorderRebases = 32;
 constexpr std::size_t kPrefetchedNext = 4;
 
 constexpr std::uint32_t kCheckpointMagic = 0x53594e43;  // "SYNC"
-constexpr std::uint32_t kCheckpointVersion = 5;  // 2: the parameters' fingerprint; 3: cell slots;
+constexpr std::uint32_t kCheckpointVersion = 6;  // 2: the parameters' fingerprint; 3: cell slots;
                                                  // 4: riding beads held in pair collisions (new dynamics);
-                                                 // 5: held collisions counted
+                                                 // 5: held collisions counted; 6: no TC across the gap
 
 // FNV-1a over every parameter's bytes (doubles by bit pattern): a checkpoint remembers the
 // parameters it was written with, so one of another system with the same bead count (a
@@ -290,6 +290,7 @@ void Simulation::adopt(const std::vector<InitialBead>& given) {
   beads_.assign(n, Bead{});
   counter_.assign(n, 0);
   motion_.assign(n, Motion::Flying);
+  last_plate_.assign(n, Motion::Flying);
   id_.resize(n);
   std::iota(id_.begin(), id_.end(), 0u);
   species_.resize(n);
@@ -328,6 +329,7 @@ void Simulation::place_beads() {
   beads_.assign(std::size_t(n), Bead{});
   counter_.assign(std::size_t(n), 0);
   motion_.assign(std::size_t(n), Motion::Flying);
+  last_plate_.assign(std::size_t(n), Motion::Flying);
   id_.resize(std::size_t(n));
   std::iota(id_.begin(), id_.end(), 0u);
   // Species labels in random order: a well-mixed start.
@@ -446,6 +448,7 @@ void Simulation::reorder() {
   permute(id_, 1);
   permute(species_, 1);
   permute(motion_, 1);
+  permute(last_plate_, 1);
   permute(g.coord, 3);
   g.clear();
   for (std::size_t k = 0; k < n; ++k)
@@ -881,6 +884,7 @@ void Simulation::collide_pair(std::uint32_t i, std::uint32_t j) {
   a.vx = out.first.x(), a.vy = out.first.y(), a.vz = out.first.z();
   b.vx = out.second.x(), b.vy = out.second.y(), b.vz = out.second.z();
   a.last = b.last = now_;
+  if (geometry_ == Geometry::Bilayer) last_plate_[i] = last_plate_[j] = Motion::Flying;
   ++counter_[i];
   ++counter_[j];
   ++counters_.pair;
@@ -917,11 +921,14 @@ void Simulation::impact_plate(std::uint32_t i, core::Plate plate) {
   const double v_before = b.vz;
   const double eps_species = plate_eps_[species_[i]];
   double eps = eps_species;
-  const bool tc = params_.tc > 0.0 && eps < 1.0 && now_ - b.last < params_.tc;
+  const Motion here = plate == core::Plate::Bottom ? Motion::RidingBottom : Motion::RidingTop;
+  const Motion across = plate == core::Plate::Bottom ? Motion::RidingTop : Motion::RidingBottom;
+  const bool tc = params_.tc > 0.0 && eps < 1.0 && now_ - b.last < params_.tc && last_plate_[i] != across;
   if (tc) {
     eps = 1.0;
     ++counters_.tc_plate;
   }
+  last_plate_[i] = here;
   const double approach = std::max(0.0, plate == core::Plate::Bottom ? u - v_before : v_before - u);
   const double leave = eps * approach;
   b.vz = plate == core::Plate::Bottom ? u + leave : u - leave;
@@ -935,7 +942,7 @@ void Simulation::impact_plate(std::uint32_t i, core::Plate plate) {
     ride = next_flight <= params_.tc || remaining <= kAccumulationWindow * params_.period();
   }
   if (ride) {
-    motion_[i] = plate == core::Plate::Bottom ? Motion::RidingBottom : Motion::RidingTop;
+    motion_[i] = here;
     ++riding_;
     b.vz = u;
     ++counters_.ride_starts;
@@ -1218,7 +1225,7 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
 
 std::size_t Simulation::bytes() const noexcept {
   const std::size_t n = beads_.size();
-  std::size_t total = n * (sizeof(Bead) + sizeof(std::uint32_t) * 2 + sizeof(std::uint8_t) + sizeof(Motion));
+  std::size_t total = n * (sizeof(Bead) + sizeof(std::uint32_t) * 2 + sizeof(std::uint8_t) + 2 * sizeof(Motion));
   total += grid_->slots.size() * sizeof(std::uint32_t) + grid_->count.size() + n * 3 * sizeof(std::int32_t) +
            grid_->spill.capacity() * sizeof(Grid::Spilled);
   total += queue_.bytes();
@@ -1258,6 +1265,7 @@ void Simulation::save(std::ostream& out) const {
   put_vec(out, grid_->count);
   put_vec(out, grid_->spill);
   put_vec(out, pending_);
+  put_vec(out, last_plate_);
   std::ostringstream rng;
   rng << rng_;
   const std::string s = rng.str();
@@ -1296,15 +1304,17 @@ void Simulation::load(std::istream& in) {
   get_vec(in, grid_->count);
   get_vec(in, grid_->spill);
   get_vec(in, pending_);
+  get_vec(in, last_plate_);
   // Every array must match the scene (or the run would read past their ends).
   const Grid& g = *grid_;
   if (beads_.size() != n || counter_.size() != n || id_.size() != n || species_.size() != n ||
       motion_.size() != n || g.coord.size() != 3 * n || g.count.size() != cells ||
-      g.slots.size() != cells * Grid::kSlots || g.spill.size() > n || pending_.size() != n)
+      g.slots.size() != cells * Grid::kSlots || g.spill.size() > n || pending_.size() != n || last_plate_.size() != n)
     throw std::runtime_error("checkpoint: corrupt (its arrays do not match the scene's " + std::to_string(n) +
                              " beads and " + std::to_string(cells) + " cells)");
   for (std::size_t i = 0; i < n; ++i) {
     bool ok = species_[i] < n_species_ && std::uint8_t(motion_[i]) <= std::uint8_t(Motion::RidingTop) &&
+              std::uint8_t(last_plate_[i]) <= std::uint8_t(Motion::RidingTop) &&
               (pending_[i].partner == kNoPartner || pending_[i].partner < n);
     for (int a = 0; a < 3; ++a) ok = ok && g.coord[3 * i + a] >= 0 && g.coord[3 * i + a] < (a < g.dims ? g.n : 1);
     if (!ok) throw std::runtime_error("checkpoint: corrupt (bead " + std::to_string(i) + " does not fit the scene)");

@@ -23,3 +23,5 @@ syncseg_add_test(edmd_regression_pressed_on_riding_test SOURCES regression_press
                  LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_regression_checkpoint_sizes_test SOURCES regression_checkpoint_sizes_test.cpp
                  LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_regression_thin_gap_test SOURCES regression_thin_gap_test.cpp
+                 LIBS syncseg::edmd LABELS edmd)

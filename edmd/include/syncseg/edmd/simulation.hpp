@@ -286,6 +286,11 @@ class Simulation {
   std::vector<std::uint32_t> id_;
   std::vector<std::uint8_t> species_;
   std::vector<Motion> motion_;
+  // The bead's previous collision was an impact on this plate (Flying: a bead, or none).
+  // TC leaves an impact alone when the previous one was on the other plate: bounces across
+  // a gap cannot collapse (each flight is at least the gap over the speed, and the speed
+  // only shrinks), and made elastic they would never stop in a thin gap (H → 0).
+  std::vector<Motion> last_plate_;
   std::int64_t riding_ = 0;        // beads riding a plate now
   std::vector<double> plate_eps_;  // per species
   std::vector<double> pair_eps_;   // species × species
