@@ -105,6 +105,30 @@ TEST_CASE("flag values are range-checked with the scene's messages") {
   CHECK_THAT(unknown.err, Contains("--gama"));
 }
 
+TEST_CASE("beads that end riding (Γ = 0) have no phase spread, said in words, not nan") {
+  const Workspace ws("still");
+  ws.write("tiny.toml", kTinyScene);
+  const Result r = ws.run("bounce tiny.toml -q --gamma 0");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("no phase spread: no bottom impact in the last period (the beads ride a plate)"));
+  CHECK_THAT(r.out, !Contains("nan"));
+}
+
+TEST_CASE("the altitude figure draws at most 64 beads of a species, and says so") {
+  const Workspace ws("manybeads");
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) return;  // no figure without gnuplot
+  ws.write("many.toml", "name = \"many\"\n[species.A]\nbeads = 70\n[run]\ntransient = 1\nperiods = 1\n"
+                        "[observe.figure]\nsamples_per_period = 4\nkeep_script = true\n[output]\ndir = \"results\"\n");
+  const Result r = ws.run("bounce many.toml -q");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string script = read_all(ws.dir() / "results" / "many.gp");
+  CHECK_THAT(script, Contains("(the first 64 beads of each species drawn)"));
+  CHECK_THAT(script, Contains("$bead63 << EOD"));
+  CHECK_THAT(script, !Contains("$bead64 << EOD"));
+}
+
 TEST_CASE("an empty flag value or an unknown subcommand is refused, naming it") {
   const Workspace ws("emptyflag");
   // CLI11 alone would read "" as 0.

@@ -1,8 +1,10 @@
 // All-or-nothing outputs: a batch renames its files into place only on commit(); a batch
-// abandoned by an exception leaves no file and no directory it created.
+// abandoned by an exception leaves no file and no directory it created; a killed run's
+// temporaries go with the next batch in that directory.
 
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -83,6 +85,30 @@ TEST_CASE("a failed run in an existing directory keeps what was there") {
   std::getline(in, content);
   CHECK(content == "old");
   CHECK(files_in(dir) == 1);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("temporaries a killed run left are removed by the next batch; a live one's are kept") {
+  const fs::path dir = fresh_dir("orphans");
+  fs::create_directories(dir);
+  // A pid that is not running: a child that has exited and been reaped.
+  const pid_t gone = ::fork();
+  if (gone == 0) ::_exit(0);
+  REQUIRE(gone > 0);
+  REQUIRE(::waitpid(gone, nullptr, 0) == gone);
+  const fs::path orphan = dir / (".altitude.csv.tmp-" + std::to_string(gone));
+  const fs::path live = dir / (".altitude.csv.tmp-" + std::to_string(::getppid()));  // our parent runs
+  const fs::path user = dir / ".notes.tmp-draft";                                     // not ours at all
+  for (const auto& p : {orphan, live, user}) std::ofstream(p) << "x";
+  {
+    OutputBatch batch(dir);
+    std::ofstream(batch.stage("a.csv")) << "a";
+    batch.commit();
+  }
+  CHECK_FALSE(fs::exists(orphan));
+  CHECK(fs::exists(live));
+  CHECK(fs::exists(user));
+  CHECK(fs::exists(dir / "a.csv"));
   fs::remove_all(dir);
 }
 

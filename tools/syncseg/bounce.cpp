@@ -138,7 +138,8 @@ void write_phase_spread(const std::filesystem::path& path, Metadata metadata, co
                         const PhaseSpreadByPeriod& spread) {
   metadata.push_back({"columns", "period: index from t = 0; t_start: its start time; species; impacts: bottom impacts "
                                  "in the period; mean_phase: circular mean of their plate phases; resultant: mean "
-                                 "resultant length R in [0, 1]; spread: circular standard deviation sqrt(-2 ln R)", ""});
+                                 "resultant length R in [0, 1]; spread: circular standard deviation sqrt(-2 ln R); nan in the "
+                                 "three: no bottom impact in that period (the beads ride a plate)", ""});
   CsvWriter csv(path, metadata, {"period", "t_start", "species", "impacts", "mean_phase", "resultant", "spread"});
   const std::size_t n = spread.species_count();
   for (std::size_t i = 0; i < spread.sums().size(); ++i) {
@@ -151,22 +152,30 @@ void write_phase_spread(const std::filesystem::path& path, Metadata metadata, co
 }
 
 // Altitude samples for the figure, kept in memory (figures show short windows).
+// The figure draws at most this many beads of each species: more are an unreadable tangle,
+// and a gnuplot script of 10^5 trajectories (600 MB) takes minutes. The CSVs keep them all.
+constexpr std::int64_t kMaxDrawnBeads = 64;
+
 class FigureSamples : public EnsembleObserver {
  public:
   FigureSamples(const EnsembleSpec& spec, std::int64_t n) : spec_(spec), per_period_(n) {
-    std::size_t bead = 0;
     for (std::size_t s = 0; s < spec.species.size(); ++s)
-      for (std::int64_t k = 0; k < spec.species[s].beads; ++k, ++bead) series_.push_back({s, {}});
+      for (std::int64_t k = 0; k < spec.species[s].beads; ++k) {
+        slot_.push_back(k < kMaxDrawnBeads ? std::int64_t(series_.size()) : -1);
+        if (k < kMaxDrawnBeads) series_.push_back({s, {}});
+      }
   }
   std::int64_t samples_per_period() const override { return per_period_; }
   void on_sample(const BeadTag& bead, const core::Instant& t, double z) override {
-    series_[std::size_t(bead.index)].points.emplace_back(time_of(spec_, t.periods()), z);
+    const std::int64_t slot = slot_[std::size_t(bead.index)];
+    if (slot >= 0) series_[std::size_t(slot)].points.emplace_back(time_of(spec_, t.periods()), z);
   }
   std::vector<AltitudeSeries> take() { return std::move(series_); }
 
  private:
   const EnsembleSpec& spec_;
   std::int64_t per_period_;
+  std::vector<std::int64_t> slot_;  // per bead: its series, or -1 when not drawn
   std::vector<AltitudeSeries> series_;
 };
 
@@ -203,10 +212,13 @@ void print_summary(const BounceScene& scene, const EnsembleResult& result, const
     }
     const auto& t = tally.species()[s];
     const double per_period = double(t.impacts) / double(sp.beads * e.recorded_periods);
-    fmt::print("  species {} (ε = {}, {} beads): final phase spread {} rad over {} bottom impacts in the last period; "
-               "{:.3f} impacts per bead per period\n",
-               sp.name, format_number(sp.restitution), sp.beads, fmt::format("{:.3g}", t.last_period_bottom.spread()),
-               t.last_period_bottom.count(), per_period);
+    const auto& last = t.last_period_bottom;
+    fmt::print("  species {} (ε = {}, {} beads): {}; {:.3f} impacts per bead per period\n", sp.name,
+               format_number(sp.restitution), sp.beads,
+               last.count() > 0 ? fmt::format("final phase spread {:.3g} rad over {} bottom impacts in the last period",
+                                              last.spread(), last.count())
+                                : "no phase spread: no bottom impact in the last period (the beads ride a plate)",
+               per_period);
     fmt::print("    run: {}{}\n", total.report(),
                beads_with_status > 0 ? fmt::format(" ({} of {} beads)", beads_with_status, sp.beads) : "");
   }
@@ -274,6 +286,9 @@ void run_bounce(const BounceFlags& flags, const Invocation& invocation) {
     const FigureRequest& f = *scene.figure;
     AltitudePlot plot;
     plot.title = f.title.empty() ? default_title(scene) : f.title;
+    bool capped = false;
+    for (const auto& sp : spec.species) capped = capped || sp.beads > kMaxDrawnBeads;
+    if (capped) plot.title += fmt::format(" (the first {} beads of each species drawn)", kMaxDrawnBeads);
     plot.colour_by_species = f.style == FigureStyle::Species;
     plot.width = f.width;
     plot.height = f.height;

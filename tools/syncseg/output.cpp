@@ -1,6 +1,9 @@
 #include "syncseg/output.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <system_error>
@@ -12,6 +15,26 @@
 namespace fs = std::filesystem;
 
 namespace syncseg::tools {
+namespace {
+
+// Temporaries of a run that was killed (".<name>.tmp-<pid>", that process gone) are removed
+// when a batch next writes to the directory; a running process's are left alone.
+void remove_orphaned_temporaries(const fs::path& directory) {
+  std::error_code ec;
+  for (auto it = fs::directory_iterator(directory, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto at = name.rfind(".tmp-");
+    if (name.empty() || name[0] != '.' || at == std::string::npos) continue;
+    const std::string digits = name.substr(at + 5);
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = pid_t(std::stol(digits));
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno == EPERM) continue;  // ours, or still running
+    std::error_code ignored;
+    fs::remove(it->path(), ignored);
+  }
+}
+
+}  // namespace
 
 OutputBatch::OutputBatch(fs::path directory) : directory_(std::move(directory)) {
   if (directory_.empty()) directory_ = ".";
@@ -32,6 +55,7 @@ fs::path OutputBatch::temporary_for(const std::string& name) {
     fs::create_directories(directory_, ec);
     if (ec) throw RunError(fmt::format("cannot create output directory {}: {}", directory_.string(), ec.message()));
     created_directories_.assign(missing.rbegin(), missing.rend());
+    remove_orphaned_temporaries(directory_);
   }
   // Hidden and unique to this process: never mistaken for (or clobbering) a finished output.
   return directory_ / fmt::format(".{}.tmp-{}", name, ::getpid());
