@@ -103,6 +103,10 @@ TEST_CASE("flag values are range-checked with the scene's messages") {
   const Result unknown = ws.run("bounce --gama 0.1");
   CHECK(unknown.status == 2);
   CHECK_THAT(unknown.err, Contains("--gama"));
+  // A speed the clock cannot resolve is refused up front, not found stuck at run time.
+  const Result fast = ws.run("bounce --speed 1e300");
+  CHECK(fast.status == 2);
+  CHECK_THAT(fast.err, StartsWith("--speed: key 'initial.speed' = 1e+300 is out of range: allowed [0, 1000000]"));
 }
 
 TEST_CASE("beads that end riding (Γ = 0) have no phase spread, said in words, not nan") {

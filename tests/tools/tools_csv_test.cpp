@@ -14,6 +14,7 @@
 #include <string>
 
 #include "syncseg/csv.hpp"
+#include "syncseg/text.hpp"
 #include "syncseg/run_info.hpp"
 
 using namespace syncseg::tools;
@@ -98,4 +99,12 @@ TEST_CASE("run metadata: program version, command line, scene, UTC date, units")
       CHECK(date[i] == expected);
   }
   CHECK(m[4].key == "units");
+}
+
+TEST_CASE("format_number: the shortest round trip, and -0 reads as 0") {
+  CHECK(format_number(0.1) == "0.1");
+  CHECK(format_number(1e-300) == "1e-300");
+  CHECK(std::stod(format_number(0.1 + 0.2)) == 0.1 + 0.2);
+  CHECK(format_number(-0.0) == "0");
+  CHECK(format_number(-2.5) == "-2.5");
 }

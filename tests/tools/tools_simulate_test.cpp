@@ -31,6 +31,7 @@ namespace fs = std::filesystem;
 using namespace syncseg::tools;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
+using Catch::Matchers::EndsWith;
 using syncseg_test::read_all;
 using syncseg_test::Result;
 using syncseg_test::Workspace;
@@ -358,7 +359,7 @@ TEST_CASE("simulate: a scene typo is exit 2 with file:line and key, and nothing 
   CHECK_FALSE(fs::exists(ws.dir() / "out"));
 }
 
-TEST_CASE("simulate: intervals too short to run and a checkpoint that is never written are refused") {
+TEST_CASE("simulate: intervals too short to run, and a checkpoint never or nowhere to be written, are refused") {
   const Workspace ws("simulate_intervals");
   ws.write("checks.toml", "[system]\nbeads = 100\nbox = 12\n[run]\nt_end = 0.5\ninvariant_checks = 1e-12\n");
   const Result checks = ws.run("simulate checks.toml -q");
@@ -369,6 +370,18 @@ TEST_CASE("simulate: intervals too short to run and a checkpoint that is never w
   const Result keep = ws.run("simulate nock.toml -q --keep-checkpoint");
   CHECK(keep.status == 2);
   CHECK_THAT(keep.err, StartsWith("--keep-checkpoint: key 'run.keep_checkpoint' = true needs run.checkpoints = true"));
+  // A checkpoint folder that cannot exist (below a file) is found before the run, by key.
+  ws.write("plain.txt", "a file, not a folder");
+  ws.write("on.toml", "[system]\nbeads = 100\nbox = 12\n[run]\nt_end = 0.1\n");
+  const Result below = ws.run("simulate on.toml -q --out plain.txt/results");
+  CHECK(below.status == 2);
+  CHECK_THAT(below.err, StartsWith("--out: key 'output.dir' = \"plain.txt/results\": the checkpoint cannot be written"));
+  ws.write("ck.toml", "[system]\nbeads = 100\nbox = 12\n[run]\nt_end = 0.1\ncheckpoint = \"plain.txt/ck.bin\"\n");
+  const Result ck = ws.run("simulate ck.toml -q");
+  CHECK(ck.status == 2);
+  CHECK_THAT(ck.err, StartsWith("ck.toml:6: key 'run.checkpoint' = \"plain.txt/ck.bin\": the checkpoint cannot be "
+                                "written there ("));
+  CHECK_THAT(ck.err, EndsWith("plain.txt is not a folder)\n"));
   CHECK_FALSE(fs::exists(ws.dir() / "out"));
 }
 

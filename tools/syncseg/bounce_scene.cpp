@@ -60,7 +60,9 @@ TableSpec make_schema() {
   TableSpec initial{"initial", "seeded initial conditions at t = 0", {}, {}, nullptr, {}, false};
   initial.keys = {
       integer_key("seed", 1, Range::at_least(0), "", "seed of the std::mt19937_64 stream (z, v per bead)"),
-      number_key("speed", 30.0, Range::at_least(0), speed_unit,
+      // 1e6 is 3e4 times the paper's plate speed; far beyond it a flight across the gap
+      // is shorter than the clock resolves and the run stops at its first instant.
+      number_key("speed", 30.0, Range::between(0, 1e6), speed_unit,
                  "initial velocities uniform in [-speed, speed]; heights uniform across the gap (0, H)"),
   };
   TableSpec run{"run", "the time window", {}, {}, nullptr, {}, false};
@@ -141,7 +143,7 @@ BounceScene read_bounce_scene(const SceneDocument& doc) {
       if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') c = '_';
   }
   if (!valid_file_name(scene.name))
-    doc.fail("name", fmt::format("key 'name' = \"{}\" is out of range: allowed letters, digits, '_', '-' and '.' "
+    doc.fail("name", fmt::format("key 'name' = \"{}\" is out of range: allowed letters, digits, '_', '-' and '.', not \".\" or \"..\" "
                                  "(it names files)", scene.name));
   scene.description = doc.string("description");
 

@@ -152,7 +152,7 @@ std::string ps_scene_name(const SceneDocument& doc, const std::string& fallback)
       if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') c = '_';
   }
   if (!valid_file_name(name))
-    doc.fail("name", fmt::format("key 'name' = \"{}\" is out of range: allowed letters, digits, '_', '-' and '.' "
+    doc.fail("name", fmt::format("key 'name' = \"{}\" is out of range: allowed letters, digits, '_', '-' and '.', not \".\" or \"..\" "
                                  "(it names files)", name));
   return name;
 }

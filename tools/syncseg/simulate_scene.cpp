@@ -1,7 +1,11 @@
 #include "syncseg/simulate_scene.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <numbers>
 #include <set>
@@ -54,7 +58,8 @@ TableSpec make_schema(const std::vector<std::string>& species) {
                      "standard deviation of a Gaussian tangential kick at each bead-bead collision (0: smooth)", true),
           integer_key("seed", std::int64_t(paper.seed), Range::between(0, 9.007199254740992e15), "",
                       "placement, velocities and kicks of the first run; run k (0-based) uses seed + k"),
-          number_key("initial_speed", paper.initial_speed, Range::at_least(0), speed_unit,
+          // As bounce's initial.speed: beyond 1e6 a flight is shorter than the clock resolves.
+          number_key("initial_speed", paper.initial_speed, Range::between(0, 1e6), speed_unit,
                      "initial velocity components uniform in [-initial_speed, initial_speed]", true),
       });
 
@@ -369,6 +374,21 @@ SimulateScene read_simulate_scene(const SceneDocument& doc) {
   scene.checkpoint = ck.empty() ? scene.output_dir / "checkpoint.bin" : std::filesystem::path(ck);
   if (!ck.empty() && (ck.back() == '/' || std::filesystem::is_directory(scene.checkpoint)))
     doc.fail("run.checkpoint", fmt::format("key 'run.checkpoint' = \"{}\" is a directory: allowed a file path", ck));
+  if (scene.write_checkpoints) {
+    // Found before the run, not at its first checkpoint: the nearest existing folder on the
+    // way must be a folder we may write in (nothing is created here).
+    std::error_code ec;
+    std::filesystem::path up = std::filesystem::absolute(scene.checkpoint, ec).parent_path();
+    while (!up.empty() && !std::filesystem::exists(up, ec) && up != up.parent_path()) up = up.parent_path();
+    const char* key = ck.empty() ? "output.dir" : "run.checkpoint";
+    const std::string value = ck.empty() ? scene.output_dir.string() : ck;
+    if (!std::filesystem::is_directory(up, ec))
+      doc.fail(key, fmt::format("key '{}' = \"{}\": the checkpoint cannot be written there ({} is not a folder)", key,
+                                value, up.string()));
+    if (::access(up.c_str(), W_OK) != 0)
+      doc.fail(key, fmt::format("key '{}' = \"{}\": the checkpoint cannot be written there ({}: {})", key, value,
+                                up.string(), std::strerror(errno)));
+  }
   const double ic = doc.number("run.invariant_checks");
   scene.invariant_interval = ic > 0.0 ? ic : scene.t_end / 10.0;
   // Each check or checkpoint visits every bead: more than this many per run is a typo, not

@@ -29,8 +29,9 @@ std::vector<std::string> split(std::string_view text, char separator) {
 }
 
 std::string format_number(double value) {
-  // {fmt}'s default presentation is the shortest round-trip representation.
-  return fmt::format("{}", value);
+  // {fmt}'s default presentation is the shortest round-trip representation; -0 reads as 0
+  // (amplitude = -0.0 is no different from 0, and "Γ = -0" looks like a sign error).
+  return fmt::format("{}", value == 0.0 ? 0.0 : value);
 }
 
 namespace {
