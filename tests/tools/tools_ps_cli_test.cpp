@@ -211,6 +211,10 @@ TEST_CASE("orbit: every period-1 orbit at one Gamma, as text and as JSON") {
   CHECK_THAT(text.out, Contains("species A (ε = 0.5): 2 solutions of the orbit equations, 2 admissible, 1 stable"));
   CHECK_THAT(text.out, Contains("after GSL's multiroot polish"));
   CHECK_THAT(text.out, Contains("τ1 = "));
+  // Infinite values are said in words: the unstable orbit's τ1 and a monotone gap.
+  CHECK_THAT(text.out, Contains("τ1 = none (|λ|max >= 1: a perturbation does not decay)"));
+  CHECK_THAT(text.out, Contains("clearance unbounded (no interior minimum of either gap)"));
+  CHECK_THAT(text.out, !Contains(" inf"));
 
   const Result r = ws.run("orbit --gamma 0.1 --eps 0.5,0.8 --json");
   INFO(r.err);

@@ -104,9 +104,14 @@ void print_text(const std::string& name, double gamma, const ps::OrbitParams& ba
       fmt::print("  #{}  {}, {}{}\n", k + 1, o.admissible() ? "admissible" : "NOT admissible",
                  o.stable() ? "stable" : "unstable", o.symmetric_line ? " (on the g = 0 symmetric line)" : "");
       fmt::print("      orbit: {}; w1 = {:.10g}, w2 = {:.10g}\n", orbit_text(o.orbit, T), o.orbit.w1, o.orbit.w2);
-      fmt::print("      admissibility: approach speed bottom {:.6g}, top {:.6g}; clearance {:.6g}; core's contact "
+      // Infinite clearance: neither gap has an interior minimum (each flight leaves one
+      // plate and meets the other monotonically).
+      fmt::print("      admissibility: approach speed bottom {:.6g}, top {:.6g}; clearance {}; core's contact "
                  "solver {}\n",
-                 a.approach_bottom, a.approach_top, a.clearance, a.solver_agrees ? "agrees" : "DISAGREES");
+                 a.approach_bottom, a.approach_top,
+                 std::isfinite(a.clearance) ? fmt::format("{:.6g}", a.clearance) : std::string("unbounded (no interior "
+                                                                                            "minimum of either gap)"),
+                 a.solver_agrees ? "agrees" : "DISAGREES");
       fmt::print("      D = [[{:.10g}, {:.10g}], [{:.10g}, {:.10g}]]; det D - ε⁴ = {:.2g}\n", o.D(0, 0), o.D(0, 1),
                  o.D(1, 0), o.D(1, 1), o.D.determinant() - std::pow(s.params.restitution, 4));
       fmt::print("      {}\n", multipliers_text(o.multipliers, T));

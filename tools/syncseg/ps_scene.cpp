@@ -402,7 +402,8 @@ std::string multipliers_text(const ps::Multipliers& m, double period) {
   return fmt::format("λ = {}, {}; |λ|max = {:.10g}; condition numbers {:.3g}, {:.3g}; τ1 = {}",
                      complex_text(m.lambda[0]), complex_text(m.lambda[1]), m.max_modulus, m.condition[0],
                      m.condition[1],
-                     std::isfinite(tau) ? fmt::format("{:.4g} ({:.3g} T)", tau, tau / period) : std::string("inf"));
+                     std::isfinite(tau) ? fmt::format("{:.4g} ({:.3g} T)", tau, tau / period)
+                                        : std::string("none (|λ|max >= 1: a perturbation does not decay)"));
 }
 
 std::string gamma_text(double gamma, double error) { return fmt::format("{:.12g} ± {:.2g}", gamma, error); }
