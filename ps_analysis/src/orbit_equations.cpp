@@ -20,11 +20,36 @@ core::BeadPlateParams OrbitParams::at(double gamma) const {
   return p;
 }
 
+// Where the family is resolved in double precision (README, "Near the pole"). For g > 0 the
+// fold sits within δ/T ≈ 1.3 (1−ε) g/(ω²H) of the pole at T1 = T/2, a few ulps of T1/T at
+// the bound 2e-15 (measured at ε = 0.5, H = 0.5: f = 1e8, at 2.5e-15, exact to 1e-12; orbits
+// at g = 3e-10, f = 50, at 3e-15, all found; lost at g = 1e-10 (1e-15) and f = 6e8 (7e-17)). And M loses ~log10(1/(1−ε)) digits across the whole
+// family: ε = 1 − 1e-11 is exact to 1e-5, 1 − 1e-13 already 1.3 % off. Refused, not
+// answered wrongly; g = 0 is the exact limit of both.
+constexpr double kMinPoleOffset = 2e-15;
+constexpr double kMaxRestitution = 1.0 - 1e-11;
+
 void OrbitParams::validate() const {
-  core::require_in_half_open("restitution", restitution, 0.0, 1.0);
+  core::require_in_closed("restitution", restitution, 0.0, kMaxRestitution);
   core::require_positive("gap.H", room);
   core::require_positive("drive.frequency", frequency);
   core::require_non_negative("gravity", gravity);
+  const double w2 = omega() * omega();
+  if (gravity > 0.0 && (1.0 - restitution) * gravity / (w2 * room) < kMinPoleOffset) {
+    // Blamed on g when f is one a plate can have, else on f.
+    constexpr double kPlausibleFrequency = 1e5;
+    const std::string why = " at this restitution and H: (1 - eps) g / (omega^2 H) must be >= 2e-15, or the orbits "
+                            "crowd closer to T1 = T/2 than double precision resolves (gravity = 0 is the exact limit)";
+    std::ostringstream allowed;
+    allowed.precision(3);
+    if (frequency <= kPlausibleFrequency) {
+      allowed << "0 or >= " << kMinPoleOffset * w2 * room / (1.0 - restitution) << why << " at f = " << frequency;
+      throw core::ParameterError("gravity", gravity, allowed.str());
+    }
+    allowed << "<= " << std::sqrt((1.0 - restitution) * gravity / (kMinPoleOffset * room)) / (2.0 * std::numbers::pi)
+            << why << " and g = " << gravity;
+    throw core::ParameterError("drive.frequency", frequency, allowed.str());
+  }
 }
 
 std::string Orbit::report() const {
@@ -34,6 +59,11 @@ std::string Orbit::report() const {
       << " V=" << V << " V_top=" << V_top;
   return out.str();
 }
+
+namespace {
+// Above ε = 1 - this, complete_orbit takes V from (ii) rather than (i) (see there).
+constexpr double kNearElastic = 1e-3;
+}  // namespace
 
 Orbit complete_orbit(const OrbitParams& params, double gamma, double phi1, double T1) {
   const double eps = params.restitution;
@@ -47,8 +77,18 @@ Orbit complete_orbit(const OrbitParams& params, double gamma, double phi1, doubl
   o.phi2 = phi1 + omega * T1;
   const double u1 = gamma * omega * std::cos(phi1);
   const double u2 = gamma * omega * std::cos(o.phi2);
-  o.V = ((1.0 + eps) * (u2 - eps * u1) + eps * g * T1 - g * o.T2) / (1.0 - eps * eps);
-  o.w1 = (1.0 + eps) * u1 - eps * o.V;
+  if (1.0 - eps < kNearElastic) {
+    // As ε -> 1, (i) determines V only through (1-ε²)V: the rounding of its right-hand
+    // side (~1e-16 Γω) becomes a V error ~1e-16 Γω/(1-ε²) (1e-7 relative at ε = 1 - 1e-9),
+    // and core's engine then misses the orbit's impacts by more than kSolverAgreement.
+    // On the family (ii) holds as well and is well conditioned: w1 from it, V from w1.
+    const double lift = params.room + gamma * (std::sin(o.phi2) - std::sin(phi1));
+    o.w1 = (lift + 0.5 * g * T1 * T1) / T1;
+    o.V = ((1.0 + eps) * u1 - o.w1) / eps;
+  } else {
+    o.V = ((1.0 + eps) * (u2 - eps * u1) + eps * g * T1 - g * o.T2) / (1.0 - eps * eps);
+    o.w1 = (1.0 + eps) * u1 - eps * o.V;
+  }
   o.V_top = o.w1 - g * T1;
   o.w2 = (1.0 + eps) * u2 - eps * o.V_top;
   return o;
@@ -110,6 +150,61 @@ void OrbitFamily::system(double T1, Eigen::Matrix2d& M, Eigen::Vector2d& c) cons
   c(1) = -(T2 * V0 + 0.5 * g * T2 * T2 + H);
 }
 
+namespace {
+// Below this relative determinant the rows of M(T1) are so nearly parallel (T1 near T/2)
+// that M's determinant and the solution lose ~log10(1/det) digits to cancellation; the
+// offset form is used there instead. Where it is not, results are those of M(T1) itself.
+constexpr double kOffsetBelow = 1e-3;
+// ... and within this many periods of T/2 (the folds near the pole lie at δ/T ≈
+// 1.3(1-ε)g/(ω²H), 1.3e-5 at ε = 0.5, f = 1600, and much closer in every case of concern).
+constexpr double kOffsetWithin = 1e-3;
+}  // namespace
+
+void OrbitFamily::offset_system(double delta, Eigen::Matrix2d& R, Eigen::Vector2d& d) const {
+  const double eps = params_.restitution;
+  const double omega = params_.omega();
+  const double g = params_.gravity;
+  const double H = params_.room;
+  const double half = 0.5 * params_.period();
+  const double T1 = half + delta;  // rounded; row 0 is insensitive to it (no cancellation)
+  const double a = omega * delta;  // θ = ωT1 = π + a
+  const double sa = std::sin(a), ca = std::cos(a);
+  const double sh = std::sin(0.5 * a);
+  const double one_minus_ca = 2.0 * sh * sh;
+  const double one_plus_ca = 2.0 - one_minus_ca;  // 1 + cos a, ~2 near the pole
+  const double r = (1.0 + eps) / (1.0 - eps);
+  const double q = -half * (1.0 - eps) + delta * (1.0 + eps);  // εT1 - T2
+  // Row 0 exactly as in system(), with cos θ = -cos a, sin θ = -sin a, cos θ - 1 = -(1 + cos a).
+  const double Vc = -omega * (ca + eps) / (1.0 - eps);
+  const double Vs = omega * sa / (1.0 - eps);
+  const double V0 = g * q / (1.0 - eps * eps);
+  R(0, 0) = T1 * ((1.0 + eps) * omega - eps * Vc) + sa;
+  R(0, 1) = -T1 * eps * Vs + one_plus_ca;
+  d(0) = eps * T1 * V0 + 0.5 * g * T1 * T1 + H;
+  // Row 0 + row 1: (T1 w1c + T2 Vc, T1 w1s + T2 Vs) y = V0 q + g(T1² - T2²)/2; H cancels.
+  R(1, 0) = half * omega * one_minus_ca + a * r * one_plus_ca;
+  R(1, 1) = omega * sa * (half - delta * r);
+  d(1) = g * q * q / (1.0 - eps * eps) + g * params_.period() * delta;
+}
+
+OrbitFamily::Point OrbitFamily::solve_offset(double delta) const {
+  Eigen::Matrix2d R;
+  Eigen::Vector2d d;
+  offset_system(delta, R, d);
+  Point p;
+  p.offset = true;
+  // det R = det M (a row operation), ≈ 2σa(π² - 4)/π: no cancellation, zero only at δ = 0.
+  const double det = R(0, 0) * R(1, 1) - R(0, 1) * R(1, 0);
+  const double scale = R.row(0).norm() * (R.row(1) - R.row(0)).norm();  // rows of M
+  p.det = scale > 0.0 ? det / scale : 0.0;
+  p.regular = det != 0.0 && std::isfinite(det);
+  if (!p.regular) return p;
+  p.y = Eigen::Vector2d((d(0) * R(1, 1) - R(0, 1) * d(1)) / det, (R(0, 0) * d(1) - R(1, 0) * d(0)) / det);
+  p.gamma = p.y.norm();
+  p.phi1 = std::atan2(p.y(1), p.y(0));
+  return p;
+}
+
 OrbitFamily::Point OrbitFamily::at(double T1) const {
   Eigen::Matrix2d M;
   Eigen::Vector2d c;
@@ -117,13 +212,28 @@ OrbitFamily::Point OrbitFamily::at(double T1) const {
   Point p;
   const double scale = M.row(0).norm() * M.row(1).norm();
   p.det = scale > 0.0 ? M.determinant() / scale : 0.0;
-  // A relative determinant at rounding level means a pole of Γ(T1) (or, at g = 0 and
-  // T1 = T/2, the symmetric family, treated separately by the orbit solver).
+  // Near T1 = T/2, the pole of Γ(T1) at g > 0, M is nearly singular and loses digits:
+  // there the offset form in δ = T1 - T/2 (exact) is accurate to rounding and singular
+  // only at δ = 0. (At g = 0, T1 = T/2 is the symmetric family, treated separately by the
+  // orbit solver; M(T1) is kept there.) Only near the pole: as ε -> 1 both forms lose
+  // ~log10(1/(1-ε)) digits everywhere else, and the offset form's different noise there
+  // made find_windows' refinement explode at ε = 1 - 1e-14.
+  const double delta = T1 - 0.5 * params_.period();
+  if (params_.gravity > 0.0 && !(std::abs(p.det) >= kOffsetBelow) && std::abs(delta) < kOffsetWithin * params_.period())
+    return solve_offset(delta);
+  // Elsewhere (T1 -> 0 or T, where Γ -> infinity) a relative determinant at rounding level.
   p.regular = std::abs(p.det) > 64.0 * std::numeric_limits<double>::epsilon();
   if (!p.regular) return p;
   p.y = M.partialPivLu().solve(c);
   p.gamma = p.y.norm();
   p.phi1 = std::atan2(p.y(1), p.y(0));
+  return p;
+}
+
+OrbitFamily::Point OrbitFamily::at_offset(double delta) const {
+  const double T1 = 0.5 * params_.period() + delta;
+  Point p = at(T1);
+  if (p.offset) p = solve_offset(delta);  // δ itself, not T1's rounding of it
   return p;
 }
 

@@ -33,9 +33,10 @@ constexpr double kSolverAgreement = 1e-9;
 constexpr double kEndExclusion = 1e-12;
 
 // Geometric samples T/2 ± T·2^-k, k in [first, last], around the pole of Γ(T1) at g > 0:
-// from about the uniform grid's spacing down to ~1e-13 T, where Γ is far beyond any range.
+// from about the uniform grid's spacing down to the resolution of T1 (ulp(T/2) ~ 2^-53 T):
+// the fold sits at δ/T ≈ 1.3(1-ε)g/(ω²H) from the pole, 3e-11 at ε = 1 - 1e-9, f = 50.
 constexpr int kPoleRefineFirst = 10;
-constexpr int kPoleRefineLast = 43;
+constexpr int kPoleRefineLast = 52;
 
 using QuietPolicy = boost::math::policies::policy<
     boost::math::policies::evaluation_error<boost::math::policies::ignore_error>,

@@ -31,6 +31,18 @@ constexpr double kSymmetricExclusion = 1e-6;
 constexpr double kTurningProbe = 1e-7;
 // Where a cell is split instead of its midpoint when the midpoint is a singular point.
 constexpr double kOffCentreSplit = 0.375;
+// At g > 0 the pole of Γ(T1) at T1 = T/2 is always sampled, with geometric samples
+// T/2 ± T·2^-k towards it, k in [first, last]: from about the grid's spacing down to the
+// resolution of the parameter (ulp(1/2) = 2^-53). The fold at the window's low end sits at
+// δ/T ≈ 1.3(1-ε)g/(ω²H) from the pole (1e-11 at f = 1e6 with ε = 0.5, 2e-8 at ε = 0.999999,
+// f = 50), far inside one uniform cell, whose end samples both read Γ beyond the range: the
+// region was never refined and a piece could be joined across the pole.
+constexpr int kPoleRefineFirst = 8;
+constexpr int kPoleRefineLast = 53;
+// Within this distance of the pole (in periods) a window end is root-found in u = ln|δ/T|
+// instead of T1/T: the fold there is only ~1.3(1-ε)g/(ω²H)·T wide, and an absolute
+// tolerance of 1e-15 T in T1 left Γ at the fold off by O((1e-15 T/δ)²) (1e-3 at f = 1e8).
+constexpr double kLogZone = 1e-3;
 
 enum Indicator : int { kLow, kHigh, kApproachBottom, kApproachTop, kClearance, kMarginPlus, kMarginMinus, kSolver, kCount };
 
@@ -56,6 +68,9 @@ struct Curve {
   bool symmetric_line = false;
   BoundaryKind irregular_kind = BoundaryKind::RangeEnd;  // what an irregular neighbour means
   std::vector<double> must_sample;  // parameters always sampled (known singular points)
+  // At g > 0: the orbit at T1 = T/2 + d·T, d resolved below ulp(1/2) (the parameter x is
+  // T1/T and the pole sits at x = 1/2). Ends near the pole are root-found in ln|d|.
+  std::function<std::optional<Orbit>(double)> orbit_at_offset;
 };
 
 struct Sample {
@@ -126,6 +141,21 @@ class Scanner {
 
   // The boundary between a good sample `in` and a bad sample `out`.
   WindowEnd boundary(const Curve& curve, const Sample& in, const Sample& out) const {
+    const double din = in.p - 0.5, dout = out.p - 0.5;  // exact
+    if (curve.orbit_at_offset && din * dout > 0.0 && std::max(std::abs(din), std::abs(dout)) < kLogZone) {
+      // Near the pole: the same search on the curve u -> T1 = T/2 ± T e^u (relative
+      // resolution in δ, tolerance 1e-15 in u; lo/hi set the turning probe to 1e-7 in u).
+      const double sign = din > 0.0 ? 1.0 : -1.0;
+      Curve log_curve;
+      log_curve.orbit_at = [&curve, sign](double u) { return curve.orbit_at_offset(sign * std::exp(u)); };
+      log_curve.lo = 0.0;
+      log_curve.hi = 1.0;
+      log_curve.tolerance = curve.tolerance;
+      log_curve.irregular_kind = curve.irregular_kind;
+      const Sample in_u = sample(log_curve, std::log(std::abs(din)));
+      const Sample out_u = sample(log_curve, std::log(std::abs(dout)));
+      if (in_u.good() && !out_u.good()) return boundary(log_curve, in_u, out_u);
+    }
     int which = -1;
     double best = out.p;
     std::pair<double, double> bracket{in.p, out.p};
@@ -193,7 +223,11 @@ class Scanner {
     // Two sign changes of one indicator hidden in a cell show as a mismatch of goodness
     // only sometimes; a Γ jump is the reliable refinement signal.
     if (!jump) return;
-    Sample mid = sample(curve, 0.5 * (a.p + b.p));
+    // A cell one ulp wide (next to the pole's samples at T/2 ± T·2^-53) cannot be split:
+    // recursing on it would cost 2^depth samples.
+    const double m = 0.5 * (a.p + b.p);
+    if (!(m > std::min(a.p, b.p) && m < std::max(a.p, b.p))) return;
+    Sample mid = sample(curve, m);
     if (!mid.regular) {
       // The midpoint hit a singular point of the family (at g > 0 the pole of Γ(T1) at
       // T1 = T/2, exactly the midpoint of two grid points symmetric about it). Stopping
@@ -331,14 +365,29 @@ WindowReport find_windows(const OrbitParams& params, const WindowOptions& option
   by_ascent.tolerance = options.parameter_tolerance;
   by_ascent.orbit_at = [&](double x) -> std::optional<Orbit> {
     if (params.gravity == 0.0 && std::abs(x - 0.5) < kSymmetricExclusion) return std::nullopt;
-    const auto p = family.at(x * T);
+    auto p = family.at(x * T);
+    // Near the pole: δ = (x - 1/2)T exactly, not the rounding of x·T - T/2.
+    if (p.offset) p = family.at_offset((x - 0.5) * T);
     if (!p.regular) return std::nullopt;
     return complete_orbit(params, p.gamma, p.phi1, x * T);
   };
+  if (params.gravity > 0.0)
+    by_ascent.orbit_at_offset = [&](double d) -> std::optional<Orbit> {
+      const auto p = family.at_offset(d * T);
+      if (!p.regular) return std::nullopt;
+      return complete_orbit(params, p.gamma, p.phi1, 0.5 * T + d * T);
+    };
   // At g = 0 the only irregular point in range is T1 = T/2, the pitchfork.
   if (params.gravity == 0.0) {
     by_ascent.irregular_kind = BoundaryKind::Pitchfork;
     by_ascent.must_sample = {0.5};
+  } else {
+    // The pole itself (irregular: no piece spans it) and its neighbourhood on every scale.
+    by_ascent.must_sample = {0.5};
+    for (int k = kPoleRefineFirst; k <= kPoleRefineLast; ++k) {
+      by_ascent.must_sample.push_back(0.5 - std::ldexp(1.0, -k));
+      by_ascent.must_sample.push_back(0.5 + std::ldexp(1.0, -k));
+    }
   }
   collect_pieces(scanner, by_ascent, report.pieces);
 

@@ -17,3 +17,5 @@ syncseg_add_test(ps_regression_orbits_near_pole_test
                  SOURCES regression_orbits_near_pole_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
 syncseg_add_test(ps_regression_basin_start_below_plate_test
                  SOURCES regression_basin_start_below_plate_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_window_near_pole_test
+                 SOURCES regression_window_near_pole_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)

@@ -128,6 +128,10 @@ TEST_CASE("OrbitParams::validate names the bad key", "[orbit_equations][errors]"
       {"drive.frequency", with([](OrbitParams& p) { p.frequency = std::numeric_limits<double>::infinity(); })},
       {"gravity", with([](OrbitParams& p) { p.gravity = -1.0; })},
       {"gravity", with([&](OrbitParams& p) { p.gravity = nan; })},
+      // Beyond what the family resolves in double precision (README, "Near the pole").
+      {"restitution", with([](OrbitParams& p) { p.restitution = 1.0 - 1e-12; })},
+      {"drive.frequency", with([](OrbitParams& p) { p.frequency = 1e9; })},
+      {"gravity", with([](OrbitParams& p) { p.gravity = 1e-300; })},
   };
   for (const auto& c : cases) {
     INFO("expected key " << c.key);
@@ -145,6 +149,11 @@ TEST_CASE("OrbitParams::validate names the bad key", "[orbit_equations][errors]"
   ok.restitution = 0.0;  // the closed end of [0, 1)
   ok.gravity = 0.0;      // g = 0 is allowed
   CHECK_NOTHROW(ok.validate());
+  // The resolved corner's edges, each measured exact (regression_window_near_pole_test).
+  for (const auto& edge : {with([](OrbitParams& p) { p.frequency = 1e8; }),
+                           with([](OrbitParams& p) { p.restitution = 1.0 - 1e-11; }),
+                           with([](OrbitParams& p) { p.gravity = 3e-10; })})
+    CHECK_NOTHROW(edge.validate());
 }
 
 TEST_CASE("synthetic orbits: complete_orbit, residuals and the family reproduce them", "[orbit_equations]") {

@@ -171,11 +171,11 @@ TEST_CASE("window: bad input exits 2 with one line and writes nothing") {
   ws.write("eps1.toml", "[species.A]\nrestitution = 1.0\n[output]\ncsv = true\n");
   const Result eps_scene = ws.run("window eps1.toml");
   CHECK(eps_scene.status == 2);
-  CHECK(eps_scene.err == "eps1.toml:2: key 'species.A.restitution' = 1 is out of range: allowed [0, 1)\n");
+  CHECK(eps_scene.err == "eps1.toml:2: key 'species.A.restitution' = 1 is out of range: allowed [0, 0.99999999999]\n");
 
   const Result eps_flag = ws.run("window --eps 1");
   CHECK(eps_flag.status == 2);
-  CHECK_THAT(eps_flag.err, StartsWith("--eps: key 'species.A.restitution' = 1 is out of range: allowed [0, 1)"));
+  CHECK_THAT(eps_flag.err, StartsWith("--eps: key 'species.A.restitution' = 1 is out of range: allowed [0, 0.99999999999]"));
 
   const Result room = ws.run("window --H -1");
   CHECK(room.status == 2);

@@ -78,9 +78,11 @@ TableSpec ps_species_table(std::vector<std::string> default_entries) {
   const ps::OrbitParams defaults;
   auto entry = std::make_shared<TableSpec>();
   entry->help = "one species of beads, named by the table (e.g. [species.A])";
-  entry->keys = {number_key("restitution", defaults.restitution, Range::from_below(0, 1), "",
+  // ps's own bound (OrbitParams::validate): closer to 1 the family loses its digits.
+  entry->keys = {number_key("restitution", defaults.restitution, Range::between(0, 1.0 - 1e-11), "",
                             "bead-plate restitution coefficient epsilon (paper: A 0.5, B 0.8); the period-1 "
-                            "orbits are isolated only for epsilon < 1",
+                            "orbits are isolated only for epsilon < 1, and resolved in double precision up to "
+                            "1 - 1e-11",
                             true)};
   TableSpec species = table_spec("species", "the bead species", {});
   species.entry = entry;

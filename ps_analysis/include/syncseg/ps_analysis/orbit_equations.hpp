@@ -64,14 +64,26 @@ class OrbitFamily {
   /// M(T1) y = c(T1) with y = Γ(cos φ1, sin φ1).
   void system(double T1, Eigen::Matrix2d& M, Eigen::Vector2d& c) const;
 
+  /// The same system in the offset form, for T1 = T/2 + δ, T2 = T/2 - δ: row 0 of M and
+  /// c unchanged, row 1 replaced by row 0 + row 1 (H cancels, every term is O(δ) and is
+  /// computed without cancellation), so det R = det M is O(δ) to full relative precision
+  /// near the pole of Γ(T1) at T1 = T/2, where the rows of M are nearly parallel.
+  void offset_system(double delta, Eigen::Matrix2d& R, Eigen::Vector2d& d) const;
+
   struct Point {
     bool regular = false;  ///< M(T1) invertible (to working precision)
+    bool offset = false;   ///< solved in the offset form (near the pole T1 = T/2)
     double gamma = 0.0;    ///< |y|
     double phi1 = 0.0;     ///< arg y
     double det = 0.0;      ///< det M(T1), scaled by the norms of its rows
     Eigen::Vector2d y = Eigen::Vector2d::Zero();
   };
+  /// The family at T1: M(T1) y = c(T1), or, at g > 0 within 1e-3 T of T/2 where M is nearly
+  /// singular (|det| below 1e-3 of its rows' norms), the offset form at δ = T1 - T/2 (exact).
   Point at(double T1) const;
+  /// The family at T1 = T/2 + δ, with δ resolved below ulp(T/2): as at(T/2 + δ) where M is
+  /// well conditioned, the offset form at this δ elsewhere.
+  Point at_offset(double delta) const;
 
   /// The orbit at T1 (regular points only).
   Orbit orbit(double T1) const;
@@ -80,6 +92,7 @@ class OrbitFamily {
 
  private:
   OrbitParams params_;
+  Point solve_offset(double delta) const;
 };
 
 }  // namespace syncseg::ps
