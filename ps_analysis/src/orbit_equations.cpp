@@ -23,9 +23,10 @@ core::BeadPlateParams OrbitParams::at(double gamma) const {
 // Where the family is resolved in double precision (README, "Near the pole"). For g > 0 the
 // fold sits within δ/T ≈ 1.3 (1−ε) g/(ω²H) of the pole at T1 = T/2, a few ulps of T1/T at
 // the bound 2e-15 (measured at ε = 0.5, H = 0.5: f = 1e8, at 2.5e-15, exact to 1e-12; orbits
-// at g = 3e-10, f = 50, at 3e-15, all found; lost at g = 1e-10 (1e-15) and f = 6e8 (7e-17)). And M loses ~log10(1/(1−ε)) digits across the whole
-// family: ε = 1 − 1e-11 is exact to 1e-5, 1 − 1e-13 already 1.3 % off. Refused, not
-// answered wrongly; g = 0 is the exact limit of both.
+// at g = 3e-10, f = 50, at 3e-15, all found; lost at g = 1e-10 (1e-15) and f = 6e8
+// (7e-17)). And M loses ~log10(1/(1−ε)) digits across the whole family: ε = 1 − 1e-11 is
+// exact to 1e-5, 1 − 1e-13 already 1.3 % off. Refused, not answered wrongly; g = 0 is the
+// exact limit of both.
 constexpr double kMinPoleOffset = 2e-15;
 constexpr double kMaxRestitution = 1.0 - 1e-11;
 
@@ -205,7 +206,12 @@ OrbitFamily::Point OrbitFamily::solve_offset(double delta) const {
   return p;
 }
 
-OrbitFamily::Point OrbitFamily::at(double T1) const {
+OrbitFamily::Point OrbitFamily::at(double T1) const { return at(T1, T1 - 0.5 * params_.period()); }
+
+// δ itself, not T1's rounding of it, when the offset form is used.
+OrbitFamily::Point OrbitFamily::at_offset(double delta) const { return at(0.5 * params_.period() + delta, delta); }
+
+OrbitFamily::Point OrbitFamily::at(double T1, double delta) const {
   Eigen::Matrix2d M;
   Eigen::Vector2d c;
   system(T1, M, c);
@@ -213,12 +219,11 @@ OrbitFamily::Point OrbitFamily::at(double T1) const {
   const double scale = M.row(0).norm() * M.row(1).norm();
   p.det = scale > 0.0 ? M.determinant() / scale : 0.0;
   // Near T1 = T/2, the pole of Γ(T1) at g > 0, M is nearly singular and loses digits:
-  // there the offset form in δ = T1 - T/2 (exact) is accurate to rounding and singular
-  // only at δ = 0. (At g = 0, T1 = T/2 is the symmetric family, treated separately by the
-  // orbit solver; M(T1) is kept there.) Only near the pole: as ε -> 1 both forms lose
+  // there the offset form in δ = T1 - T/2 is accurate to rounding and singular only at
+  // δ = 0. (At g = 0, T1 = T/2 is the symmetric family, treated separately by the orbit
+  // solver; M(T1) is kept there.) Only near the pole: as ε -> 1 both forms lose
   // ~log10(1/(1-ε)) digits everywhere else, and the offset form's different noise there
   // made find_windows' refinement explode at ε = 1 - 1e-14.
-  const double delta = T1 - 0.5 * params_.period();
   if (params_.gravity > 0.0 && !(std::abs(p.det) >= kOffsetBelow) && std::abs(delta) < kOffsetWithin * params_.period())
     return solve_offset(delta);
   // Elsewhere (T1 -> 0 or T, where Γ -> infinity) a relative determinant at rounding level.
@@ -227,13 +232,6 @@ OrbitFamily::Point OrbitFamily::at(double T1) const {
   p.y = M.partialPivLu().solve(c);
   p.gamma = p.y.norm();
   p.phi1 = std::atan2(p.y(1), p.y(0));
-  return p;
-}
-
-OrbitFamily::Point OrbitFamily::at_offset(double delta) const {
-  const double T1 = 0.5 * params_.period() + delta;
-  Point p = at(T1);
-  if (p.offset) p = solve_offset(delta);  // δ itself, not T1's rounding of it
   return p;
 }
 

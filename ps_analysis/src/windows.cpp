@@ -365,9 +365,8 @@ WindowReport find_windows(const OrbitParams& params, const WindowOptions& option
   by_ascent.tolerance = options.parameter_tolerance;
   by_ascent.orbit_at = [&](double x) -> std::optional<Orbit> {
     if (params.gravity == 0.0 && std::abs(x - 0.5) < kSymmetricExclusion) return std::nullopt;
-    auto p = family.at(x * T);
-    // Near the pole: δ = (x - 1/2)T exactly, not the rounding of x·T - T/2.
-    if (p.offset) p = family.at_offset((x - 0.5) * T);
+    // M at x·T; near the pole the offset form at δ = (x - 1/2)T exactly, not x·T - T/2.
+    const auto p = family.at(x * T, (x - 0.5) * T);
     if (!p.regular) return std::nullopt;
     return complete_orbit(params, p.gamma, p.phi1, x * T);
   };

@@ -84,6 +84,9 @@ class OrbitFamily {
   /// The family at T1 = T/2 + δ, with δ resolved below ulp(T/2): as at(T/2 + δ) where M is
   /// well conditioned, the offset form at this δ elsewhere.
   Point at_offset(double delta) const;
+  /// As at(T1), with δ = T1 - T/2 given to full precision for the offset form (T1 is
+  /// the caller's own rounding of T/2 + δ, used by M where it is well conditioned).
+  Point at(double T1, double delta) const;
 
   /// The orbit at T1 (regular points only).
   Orbit orbit(double T1) const;
