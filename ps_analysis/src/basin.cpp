@@ -158,7 +158,8 @@ std::string AttractorWindow::report() const {
 }
 
 AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowReport& windows,
-                                        const BasinOptions& basin, double probe_step, double resolution) {
+                                        const BasinOptions& basin, double probe_step, double resolution,
+                                        const std::function<void(double)>& progress) {
   basin.validate();
   core::require_positive("attractor.probe_step", probe_step);
   core::require_positive("attractor.resolution", resolution);
@@ -198,9 +199,15 @@ AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowR
     return 0.5 * (good + bad);
   };
 
+  const auto probes_in = [&](const GammaInterval& u) {
+    return std::max(2, int(std::ceil((u.high.gamma - u.low.gamma) / probe_step)));
+  };
+  double probes_total = 0.0, probes_done = 0.0;
+  for (const auto& u : windows.unique) probes_total += probes_in(u);
+
   for (const auto& u : windows.unique) {
     // Probes strictly inside the interval (its ends are where level 2 itself fails).
-    const int n = std::max(2, int(std::ceil((u.high.gamma - u.low.gamma) / probe_step)));
+    const int n = probes_in(u);
     std::vector<double> g;
     std::vector<bool> pass;
     std::vector<std::string> why;
@@ -210,6 +217,7 @@ AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowR
       g.push_back(x);
       pass.push_back(check(x, reason));
       why.push_back(reason);
+      if (progress) progress(++probes_done / probes_total);
     }
     for (int k = 0; k < n; ++k) {
       if (!pass[k] || (k > 0 && pass[k - 1])) continue;

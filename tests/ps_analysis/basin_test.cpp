@@ -276,3 +276,28 @@ TEST_CASE("BasinOptions::validate and unique_attractor_window reject bad options
   CHECK(none.intervals.empty());
   CHECK(none.basin_checks == 0);
 }
+
+TEST_CASE("the attractor scan reports its progress: once per probe, rising to 1, without changing the result") {
+  const OrbitParams p = species_a();
+  const WindowReport r = find_windows(p);
+  REQUIRE_FALSE(r.unique.empty());
+  BasinOptions coarse;  // few samples: this checks the bookkeeping, not the basin
+  coarse.velocity_samples = 3;
+  coarse.phase_samples = 4;
+  const double probe_step = 0.05, resolution = 0.01;
+  std::vector<double> fractions;
+  const AttractorWindow with = unique_attractor_window(p, r, coarse, probe_step, resolution,
+                                                       [&](double f) { fractions.push_back(f); });
+  const AttractorWindow without = unique_attractor_window(p, r, coarse, probe_step, resolution);
+  int probes = 0;
+  for (const auto& u : r.unique) probes += std::max(2, int(std::ceil((u.high.gamma - u.low.gamma) / probe_step)));
+  REQUIRE(int(fractions.size()) == probes);
+  for (std::size_t k = 1; k < fractions.size(); ++k) CHECK(fractions[k] > fractions[k - 1]);
+  CHECK(fractions.back() == 1.0);
+  CHECK(with.basin_checks == without.basin_checks);
+  REQUIRE(with.intervals.size() == without.intervals.size());
+  for (std::size_t k = 0; k < with.intervals.size(); ++k) {
+    CHECK(with.intervals[k].low == without.intervals[k].low);
+    CHECK(with.intervals[k].high == without.intervals[k].high);
+  }
+}

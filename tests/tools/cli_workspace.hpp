@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "syncseg/output.hpp"
 #include "syncseg_program.hpp"
 
 namespace syncseg_test {
@@ -22,6 +23,12 @@ inline std::string read_all(const fs::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// A hidden file left in an output directory: a temporary (the manifest of outputs is not one).
+inline bool is_leftover_temporary(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return !name.empty() && name[0] == '.' && name != syncseg::tools::OutputBatch::kManifestName;
 }
 
 struct Result {

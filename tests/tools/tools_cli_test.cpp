@@ -64,7 +64,7 @@ TEST_CASE("a tiny scene runs and writes its CSVs with full headers") {
   CHECK_THAT(read_all(ws.dir() / "results" / "impacts.csv"), Contains("\nt,phase,plate,kind,v_before,v_after,bead,species\n"));
   CHECK(fs::exists(ws.dir() / "results" / "phase_spread.csv"));
   // No temporaries left.
-  for (const auto& e : fs::directory_iterator(ws.dir() / "results")) CHECK(e.path().filename().string()[0] != '.');
+  for (const auto& e : fs::directory_iterator(ws.dir() / "results")) CHECK_FALSE(syncseg_test::is_leftover_temporary(e.path()));
 }
 
 TEST_CASE("a scene with a typo exits 2 with file:line, and writes nothing") {
@@ -146,6 +146,40 @@ TEST_CASE("an empty flag value or an unknown subcommand is refused, naming it") 
   CHECK(unknown.status == 2);
   CHECK_THAT(unknown.err, StartsWith("syncseg: unknown subcommand 'bounse' (did you mean 'bounce'?); the subcommands: "));
   CHECK_FALSE(fs::exists(ws.dir() / "out"));
+}
+
+TEST_CASE("a flag value written non-zero that underflows to 0 is refused, not read as 0") {
+  const Workspace ws("underflow");
+  const Result spaced = ws.run("bounce --gamma 1e-999 -q");
+  CHECK(spaced.status == 2);
+  CHECK(spaced.err ==
+        "syncseg: --gamma = 1e-999 underflows to 0 in double precision (allowed: 0, or a magnitude of at least "
+        "4.9e-324)\n");
+  const Result joined = ws.run("bounce --gamma=-2.5e-400 -q");
+  CHECK(joined.status == 2);
+  CHECK_THAT(joined.err, StartsWith("syncseg: --gamma = -2.5e-400 underflows to 0"));
+  const Result listed = ws.run("window --eps 0.5,1e-400");
+  CHECK(listed.status == 2);
+  CHECK_THAT(listed.err, StartsWith("syncseg: --eps = 1e-400 underflows to 0"));
+  CHECK_FALSE(fs::exists(ws.dir() / "out"));
+  // Zero written as zero, and the smallest subnormal, are values, not errors.
+  CHECK(ws.run("bounce --gamma 0e-999 --periods 1 --transient 0 --beads 1 -q").status == 0);
+  CHECK(ws.run("bounce --gamma 4.9e-324 --periods 1 --transient 0 --beads 1 -q").status == 0);
+}
+
+TEST_CASE("an integer flag beyond 64 bits is refused as typed, not clamped") {
+  const Workspace ws("int64");
+  const Result big = ws.run("orbit --grid 99999999999999999999");
+  CHECK(big.status == 2);
+  CHECK(big.err ==
+        "syncseg: --grid = 99999999999999999999 does not fit a 64-bit integer (see --scene-keys for the allowed "
+        "range)\n");
+  const Result joined = ws.run("bounce --seed=-99999999999999999999 -q");
+  CHECK(joined.status == 2);
+  CHECK_THAT(joined.err, StartsWith("syncseg: --seed = -99999999999999999999 does not fit a 64-bit integer"));
+  // A float flag takes the same digits as a number.
+  const Result as_float = ws.run("orbit --gamma 99999999999999999999");
+  CHECK_THAT(as_float.err, !Contains("64-bit"));
 }
 
 TEST_CASE("a run that fails (here: gnuplot) exits 1 and leaves no files") {

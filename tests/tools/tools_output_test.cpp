@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "syncseg/csv.hpp"
 #include "syncseg/output.hpp"
@@ -109,6 +111,43 @@ TEST_CASE("temporaries a killed run left are removed by the next batch; a live o
   CHECK(fs::exists(live));
   CHECK(fs::exists(user));
   CHECK(fs::exists(dir / "a.csv"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a tracked run removes what the same producer wrote there before and did not write again, nothing else") {
+  const fs::path dir = fresh_dir("manifest");
+  const auto run = [&](const std::string& producer, std::vector<std::string> names) {
+    OutputBatch batch(dir);
+    batch.track_as(producer);
+    for (const auto& n : names) std::ofstream(batch.stage(n)) << producer;
+    batch.commit();
+    std::vector<std::string> removed;
+    for (const auto& p : batch.removed()) removed.push_back(p.filename().string());
+    return removed;
+  };
+  CHECK(run("simulate fig5", {"events.csv", "segregation.png", "final.xyz"}).empty());
+  fs::create_directories(dir);
+  std::ofstream(dir / "notes.txt") << "the user's own file";
+  CHECK(run("simulate other", {"other.csv"}).empty());
+  // The same scene again, now without its figure: the old figure goes, the rest stays.
+  CHECK(run("simulate fig5", {"events.csv", "final.xyz"}) == std::vector<std::string>{"segregation.png"});
+  CHECK_FALSE(fs::exists(dir / "segregation.png"));
+  CHECK(fs::exists(dir / "notes.txt"));
+  CHECK(fs::exists(dir / "other.csv"));
+  // A file another producer rewrote belongs to it now: the first producer no longer removes it.
+  CHECK(run("simulate other", {"other.csv", "final.xyz"}).empty());
+  CHECK(run("simulate fig5", {"events.csv"}).empty());
+  CHECK(fs::exists(dir / "final.xyz"));
+  // Without track_as nothing is removed (e.g. the benchmarks, which write into ".").
+  {
+    OutputBatch untracked(dir);
+    std::ofstream(untracked.stage("bench.csv")) << "x";
+    untracked.commit();
+    CHECK(untracked.removed().empty());
+  }
+  CHECK(run("simulate other", {"other.csv"}) == std::vector<std::string>{"final.xyz"});
+  CHECK(fs::exists(dir / "bench.csv"));
+  CHECK(fs::exists(dir / "events.csv"));
   fs::remove_all(dir);
 }
 

@@ -101,7 +101,7 @@ TEST_CASE("window: a tiny scene reports the three levels and writes the CSV of t
                            "recovery_time\n"));
   CHECK_THAT(csv, Contains("\nA,0.5,stable,0,low,0.05247136800"));
   CHECK_THAT(csv, Contains("\nA,0.5,closed_form,0,high,"));
-  for (const auto& e : fs::directory_iterator(ws.dir() / "results")) CHECK(e.path().filename().string()[0] != '.');
+  for (const auto& e : fs::directory_iterator(ws.dir() / "results")) CHECK_FALSE(syncseg_test::is_leftover_temporary(e.path()));
 }
 
 TEST_CASE("window --json parses and carries ps::find_windows' own numbers") {
@@ -283,7 +283,10 @@ TEST_CASE("windows-map: the CSV alone without figures and bad axis values exit 2
   CHECK_THAT(negative.err, StartsWith("--values: key 'axis.values' element 2 = -1 is out of range: allowed >= 0"));
   const Result zero = ws.run("windows-map --values 0");
   CHECK(zero.status == 2);
-  CHECK_THAT(zero.err, StartsWith("--values: key 'axis.values' = 0 is out of range: allowed > 0"));
+  CHECK_THAT(zero.err, StartsWith("--values: key 'axis.values' element 1 = 0 is out of range: allowed > 0"));
+  const Result second = ws.run("windows-map --values 20,0");  // the physics check names the element too
+  CHECK(second.status == 2);
+  CHECK_THAT(second.err, StartsWith("--values: key 'axis.values' element 2 = 0 is out of range: allowed > 0"));
   const Result observe = ws.run("windows-map --observe figur");
   CHECK(observe.status == 2);
   CHECK_THAT(observe.err, StartsWith("--observe: 'figur' is not an observable (did you mean 'figure'?)"));

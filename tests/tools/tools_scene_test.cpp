@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "syncseg/bounce_scene.hpp"
@@ -80,6 +81,14 @@ TEST_CASE("out-of-range values name the key, the value and the allowed range") {
           "scene.toml:2: key 'observe.figure.style' = \"specie\" is out of range: allowed one of \"beads\", "
           "\"species\"; did you mean \"species\"?");
   }
+  SECTION("a number written non-zero that underflows to 0 is rejected, not read as 0") {
+    CHECK(error_of("[drive]\namplitude = 1e-999 # tiny\n") ==
+          "scene.toml:2: key 'drive.amplitude' = 1e-999 underflows to 0 in double precision (allowed: 0, or a "
+          "magnitude of at least 4.9e-324)");
+    CHECK_THAT(error_of("[observe.snapshots]\ntimes = [0.0, -3e-400]\n"),
+               StartsWith("scene.toml:2: key 'observe.snapshots.times[1]' = -3e-400 underflows to 0"));
+    CHECK(error_of("[drive]\namplitude = 0.0e-999\n").empty());  // zero written as zero
+  }
   SECTION("non-finite numbers are rejected") {
     CHECK_THAT(error_of("[initial]\nspeed = inf\n"), StartsWith("scene.toml:2: key 'initial.speed' = inf is out of range"));
   }
@@ -105,6 +114,19 @@ TEST_CASE("a missing scene file is reported with its name") {
 TEST_CASE("a directory given as the scene is refused, not run with the defaults") {
   const auto dir = std::filesystem::temp_directory_path();
   CHECK_THROWS_WITH(SceneDocument::from_file(dir), dir.string() + ": is a directory, not a scene file");
+}
+
+TEST_CASE("an empty scene file, or one of comments only, is refused, not run with the defaults") {
+  const auto dir = std::filesystem::temp_directory_path() / "syncseg_empty_scene_test";
+  std::filesystem::create_directories(dir);
+  for (const std::string text : {"", "# a comment only\n\n"}) {
+    const auto file = dir / "scene.toml";
+    std::ofstream(file) << text;
+    CHECK_THROWS_WITH(SceneDocument::from_file(file),
+                      file.string() + ": the scene file holds no keys; give the scene's keys, or leave the scene "
+                                      "out to run the defaults");
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("flags override scene values and own the messages about them") {

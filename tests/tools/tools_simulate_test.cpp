@@ -219,7 +219,7 @@ TEST_CASE("simulate: a tiny scene writes extended XYZ, CSVs with full headers an
     }
   // Nothing else: no checkpoint left after a successful run, no temporaries.
   for (const auto& e : fs::directory_iterator(out)) {
-    CHECK(e.path().filename().string()[0] != '.');
+    CHECK_FALSE(syncseg_test::is_leftover_temporary(e.path()));
     CHECK(e.path().filename() != "checkpoint.bin");
   }
 
@@ -288,7 +288,7 @@ TEST_CASE("simulate: a run too short for a figure leaves it out with a note and 
     CHECK(fs::exists(out / name));
   }
   CHECK(fs::file_size(out / "plate_phases_A.png") > 1000);  // what has data is still drawn
-  for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string()[0] != '.');
+  for (const auto& e : fs::directory_iterator(out)) CHECK_FALSE(syncseg_test::is_leftover_temporary(e.path()));
 }
 
 TEST_CASE("simulate: a run spent on pressed contacts says so in its summary") {

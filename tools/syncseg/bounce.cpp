@@ -252,6 +252,7 @@ void run_bounce(const BounceFlags& flags, const Invocation& invocation) {
   // Everything below writes under temporary names; nothing is renamed into place unless
   // the whole run succeeds.
   OutputBatch batch(scene.output_dir);
+  batch.track_as("bounce " + scene.name);
   std::optional<AltitudeCsv> altitude;
   std::optional<ImpactsCsv> impacts;
   std::optional<PhaseSpreadByPeriod> spread;
@@ -312,7 +313,7 @@ void run_bounce(const BounceFlags& flags, const Invocation& invocation) {
 
   const auto written = batch.commit();
   print_summary(scene, result, tally);
-  for (const auto& path : written) fmt::print("wrote {}\n", path.string());
+  print_written(written, batch);
 }
 
 }  // namespace

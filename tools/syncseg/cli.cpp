@@ -1,6 +1,8 @@
 #include "syncseg/cli.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -30,6 +32,7 @@ std::string command_path(const CLI::App& app) {
 // What CLI11 lets through or words badly: an empty value ("--gamma ''" or "--gamma=") would
 // convert to 0, and an unknown subcommand is reported as a missing one.
 void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
+  const CLI::App* current = &app;  // the subcommand whose flags follow
   for (int k = 1; k < argc; ++k) {
     const std::string arg = argv[k];
     if (arg.empty())
@@ -38,6 +41,40 @@ void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
     if (arg.rfind("--", 0) == 0 && arg.back() == '=')
       throw InputError(fmt::format("{}: empty value for {} (give a value, or leave the flag out)", app.get_name(),
                                    arg.substr(0, arg.size() - 1)));
+    if (arg[0] != '-') {
+      const auto named = current->get_subcommands([&](const CLI::App* sub) { return sub->get_name() == arg; });
+      if (!named.empty()) {
+        current = named.front();
+        continue;
+      }
+    }
+    const std::size_t eq = arg.rfind("--", 0) == 0 ? arg.find('=') : std::string::npos;
+    const std::string value = eq == std::string::npos ? arg : arg.substr(eq + 1);
+    const std::string flag = eq != std::string::npos ? arg.substr(0, eq)
+                             : k > 1 && argv[k - 1][0] == '-' ? std::string(argv[k - 1])
+                                                              : std::string();
+    const CLI::Option* option = flag.empty() ? nullptr : current->get_option_no_throw(flag);
+    const std::string type = option ? option->get_type_name() : std::string();
+    const bool integer = type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0;
+    for (const std::string& piece : split(value, ',')) {  // lists are comma-separated
+      if (underflows_to_zero(piece))
+        throw InputError(fmt::format("{}: {} = {} underflows to 0 in double precision (allowed: 0, or a magnitude "
+                                     "of at least 4.9e-324)",
+                                     app.get_name(), flag.empty() ? "a value" : flag, piece));
+      // CLI11 clamps an integer beyond 64 bits to the largest one, and the range check would then
+      // quote that instead of what was typed.
+      if (integer && !piece.empty() && piece.find_first_not_of("+-0123456789") == std::string::npos) {
+        errno = 0;
+        if (type[0] == 'U')
+          (void)std::strtoull(piece.c_str(), nullptr, 10);
+        else
+          (void)std::strtoll(piece.c_str(), nullptr, 10);
+        if (errno == ERANGE)
+          throw InputError(fmt::format("{}: {} = {} does not fit a 64-bit integer (see --scene-keys for the allowed "
+                                       "range)",
+                                       app.get_name(), flag, piece));
+      }
+    }
   }
   if (argc >= 2 && argv[1][0] != '-') {
     std::vector<std::string> names;

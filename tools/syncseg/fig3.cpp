@@ -274,6 +274,7 @@ void run_fig3(const Fig3Flags& flags, const Invocation& invocation) {
     metadata.push_back({"predicted." + m.level, format_number(m.gamma), "bead diameters"});
 
   OutputBatch batch(output_dir);
+  batch.track_as("fig3 " + name);
   {
     Metadata m = metadata;
     m.push_back({"columns", "gamma: plate amplitude; plate: bottom | top; phase_bin_centre: centre of the phase bin "
@@ -341,7 +342,7 @@ void run_fig3(const Fig3Flags& flags, const Invocation& invocation) {
       fmt::print("  predicted: unique attractor {:.4g} < Γ < {:.4g} (± {})\n", iv.low, iv.high, format_number(iv.resolution));
   if (!windows.stable) fmt::print("  predicted: no PS window in the searched range\n");
   fmt::print("  {:.3g} s prediction, {:.3g} s simulation\n", predict_seconds, simulate_seconds);
-  for (const auto& p : written) fmt::print("wrote {}\n", p.string());
+  print_written(written, batch);
 }
 
 }  // namespace

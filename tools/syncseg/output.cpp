@@ -6,6 +6,7 @@
 #include <cerrno>
 
 #include <algorithm>
+#include <fstream>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -34,7 +35,29 @@ void remove_orphaned_temporaries(const fs::path& directory) {
   }
 }
 
+// The manifest: one "producer<TAB>file name" line per file a tracked batch wrote.
+using Manifest = std::vector<std::pair<std::string, std::string>>;
+
+Manifest read_manifest(const fs::path& file) {
+  Manifest entries;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto tab = line.find('\t');
+    if (line.empty() || line[0] == '#' || tab == std::string::npos) continue;
+    const std::string name = line.substr(tab + 1);
+    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") continue;
+    entries.emplace_back(line.substr(0, tab), name);
+  }
+  return entries;
+}
+
 }  // namespace
+
+void OutputBatch::track_as(std::string producer) {
+  if (producer.find_first_of("\t\n") != std::string::npos) throw std::logic_error("producer with a tab or newline");
+  producer_ = std::move(producer);
+}
 
 OutputBatch::OutputBatch(fs::path directory) : directory_(std::move(directory)) {
   if (directory_.empty()) directory_ = ".";
@@ -87,7 +110,42 @@ std::vector<fs::path> OutputBatch::commit() {
   std::error_code ignored;
   for (const auto& p : scratch_) fs::remove(p, ignored);
   scratch_.clear();
+  if (!producer_.empty() && !written.empty()) update_manifest(written);
   return written;
+}
+
+// Best effort: the outputs are in place already, and a manifest that cannot be written only
+// means that the next run cannot clean up after this one.
+void OutputBatch::update_manifest(const std::vector<fs::path>& written) {
+  const fs::path file = directory_ / kManifestName;
+  std::vector<std::string> names;
+  for (const auto& p : written) names.push_back(p.filename().string());
+  const auto wrote = [&](const std::string& name) { return std::find(names.begin(), names.end(), name) != names.end(); };
+  Manifest kept;
+  std::error_code ec;
+  for (const auto& [producer, name] : read_manifest(file)) {
+    if (wrote(name)) continue;  // rewritten now: listed below under this producer
+    const fs::path path = directory_ / name;
+    if (producer == producer_) {
+      if (fs::is_regular_file(fs::symlink_status(path, ec)) && fs::remove(path, ec)) removed_.push_back(path);
+    } else if (fs::exists(fs::symlink_status(path, ec))) {
+      kept.emplace_back(producer, name);
+    }
+  }
+  for (const auto& name : names) kept.emplace_back(producer_, name);
+  const fs::path tmp = directory_ / fmt::format("{}.tmp-{}", kManifestName, ::getpid());
+  {
+    std::ofstream out(tmp);
+    out << "# Files syncseg wrote here, by the run that wrote them (subcommand and scene name). A later run\n"
+           "# of the same one removes those it does not write again; nothing else is touched.\n";
+    for (const auto& [producer, name] : kept) out << producer << '\t' << name << '\n';
+    if (!out) {
+      fs::remove(tmp, ec);
+      return;
+    }
+  }
+  fs::rename(tmp, file, ec);
+  if (ec) fs::remove(tmp, ec);
 }
 
 void OutputBatch::discard() noexcept {
@@ -97,6 +155,12 @@ void OutputBatch::discard() noexcept {
   for (const auto& [tmp, final] : staged_) fs::remove(tmp, ignored);
   // Innermost first; fs::remove leaves a directory that is not empty alone.
   for (auto it = created_directories_.rbegin(); it != created_directories_.rend(); ++it) fs::remove(*it, ignored);
+}
+
+void print_written(const std::vector<fs::path>& written, const OutputBatch& batch) {
+  for (const auto& p : written) fmt::print("wrote {}\n", p.string());
+  for (const auto& p : batch.removed())
+    fmt::print("removed {} (an earlier run of this scene wrote it; this run did not)\n", p.string());
 }
 
 }  // namespace syncseg::tools

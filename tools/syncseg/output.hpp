@@ -23,8 +23,18 @@ class OutputBatch {
   /// A temporary file that is never committed (e.g. a plotting script), removed at the end.
   std::filesystem::path scratch(const std::string& name);
 
+  /// Record this batch's files in the directory's manifest (kManifestName) under `producer`
+  /// (e.g. "simulate fig5"). Then commit() also removes the files the same producer wrote
+  /// there before and this run did not write again, so that the directory never shows an
+  /// earlier run's outputs beside this one's. Files of other producers, and files syncseg did
+  /// not write, are never touched.
+  void track_as(std::string producer);
+  static constexpr const char* kManifestName = ".syncseg-outputs";
+
   /// Rename every staged file into place; returns the final paths in staging order.
   std::vector<std::filesystem::path> commit();
+  /// The stale files commit() removed (see track_as).
+  const std::vector<std::filesystem::path>& removed() const noexcept { return removed_; }
 
   const std::filesystem::path& directory() const noexcept { return directory_; }
   /// The final path `name` will have.
@@ -33,12 +43,18 @@ class OutputBatch {
  private:
   std::filesystem::path temporary_for(const std::string& name);
   void discard() noexcept;
+  void update_manifest(const std::vector<std::filesystem::path>& written);
 
   std::filesystem::path directory_;
   std::vector<std::filesystem::path> created_directories_;  // outermost first
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temporary → final
   std::vector<std::filesystem::path> scratch_;
+  std::string producer_;  // "" : no manifest
+  std::vector<std::filesystem::path> removed_;
   bool committed_ = false;
 };
+
+/// "wrote <path>" for each written file, then "removed <path> (...)" for each stale one.
+void print_written(const std::vector<std::filesystem::path>& written, const OutputBatch& batch);
 
 }  // namespace syncseg::tools

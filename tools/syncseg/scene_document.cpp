@@ -66,6 +66,37 @@ struct ProblemFound {
   Problem problem;
 };
 
+// toml++ reads a float that underflows ("1e-999") as 0: find such values from their text.
+void refuse_underflows(const toml::table& table, std::string_view text, const std::string& source_name,
+                       const std::string& prefix) {
+  const auto token_at = [&](const toml::source_position& where) -> std::string {
+    std::size_t pos = 0;
+    for (std::uint32_t line = 1; line < where.line && pos != std::string_view::npos; ++line) {
+      pos = text.find('\n', pos);
+      if (pos != std::string_view::npos) ++pos;
+    }
+    if (pos == std::string_view::npos || where.column == 0) return {};
+    pos += where.column - 1;
+    if (pos >= text.size()) return {};
+    const std::size_t end = text.find_first_of(" \t\r\n,]}#", pos);
+    return std::string(text.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos));
+  };
+  const auto check = [&](const toml::node& node, const std::string& path, const auto& self) -> void {
+    if (const auto* t = node.as_table()) {
+      for (auto&& [key, child] : *t) self(child, join_path(path, key.str()), self);
+    } else if (const auto* a = node.as_array()) {
+      for (std::size_t i = 0; i < a->size(); ++i) self(*a->get(i), fmt::format("{}[{}]", path, i), self);
+    } else if (const auto* f = node.as_floating_point(); f && f->get() == 0.0) {
+      const std::string token = token_at(node.source().begin);
+      if (underflows_to_zero(token))
+        throw InputError(fmt::format("{}:{}: key '{}' = {} underflows to 0 in double precision (allowed: 0, or a "
+                                     "magnitude of at least 4.9e-324)",
+                                     source_name, node.source().begin.line, path, token));
+    }
+  };
+  for (auto&& [key, child] : table) check(child, join_path(prefix, key.str()), check);
+}
+
 }  // namespace
 
 SceneDocument SceneDocument::from_file(const std::filesystem::path& file) {
@@ -86,6 +117,13 @@ SceneDocument SceneDocument::from_file(const std::filesystem::path& file) {
     throw InputError(fmt::format("{}:{}: TOML syntax error: {} (column {})", doc.source_name_,
                                  e.source().begin.line, one_line(e.description()), e.source().begin.column));
   }
+  refuse_underflows(doc.root_, text.str(), doc.source_name_, "");
+  // An empty file (or one of comments only) is most likely the wrong file or a truncated one:
+  // running the defaults under its name would hide that.
+  if (doc.root_.empty())
+    throw InputError(fmt::format("{}: the scene file holds no keys; give the scene's keys, or leave the scene out "
+                                 "to run the defaults",
+                                 doc.source_name_));
   return doc;
 }
 
@@ -98,6 +136,7 @@ SceneDocument SceneDocument::from_string(std::string_view text, std::string sour
     throw InputError(fmt::format("{}:{}: TOML syntax error: {} (column {})", doc.source_name_,
                                  e.source().begin.line, one_line(e.description()), e.source().begin.column));
   }
+  refuse_underflows(doc.root_, text, doc.source_name_, "");
   return doc;
 }
 
@@ -167,8 +206,9 @@ const toml::node* SceneDocument::find(std::string_view path) const {
 
 std::string SceneDocument::origin(std::string_view path) const {
   // The most specific thing known: the flag that set the key, the key's line, or the
-  // line of the nearest enclosing table that is in the file.
-  std::string prefix(path);
+  // line of the nearest enclosing table that is in the file. A list element ("axis.values[1]")
+  // is found by its list.
+  std::string prefix(path.substr(0, path.find('[')));
   while (true) {
     if (const auto it = set_by_.find(prefix); it != set_by_.end()) return it->second;
     if (const toml::node* node = find(prefix); node && node->source().begin.line > 0) return location(node->source());
@@ -185,6 +225,12 @@ void SceneDocument::fail(std::string_view path, const std::string& message) cons
 
 void SceneDocument::fail_out_of_range(std::string_view path, const std::string& value,
                                       const std::string& allowed) const {
+  // "axis.values[1]" (0-based) is reported as the schema's list checks word it: "element 2".
+  if (const auto open = path.find('['); open != std::string_view::npos && path.back() == ']') {
+    const std::string index(path.substr(open + 1, path.size() - open - 2));
+    fail(path, fmt::format("key '{}' element {} = {} is out of range: allowed {}", std::string(path.substr(0, open)),
+                           std::stoul(index) + 1, value, allowed));
+  }
   fail(path, fmt::format("key '{}' = {} is out of range: allowed {}", std::string(path), value, allowed));
 }
 

@@ -60,7 +60,8 @@ class SceneDocument {
 
   /// InputError "<origin of path>: message".
   [[noreturn]] void fail(std::string_view path, const std::string& message) const;
-  /// InputError "<origin>: key 'path' = value is out of range: allowed ...".
+  /// InputError "<origin>: key 'path' = value is out of range: allowed ..."; a path ending in
+  /// "[i]" (0-based) is worded "key 'list' element i+1 = value".
   [[noreturn]] void fail_out_of_range(std::string_view path, const std::string& value,
                                       const std::string& allowed) const;
   /// Run `validate` (a core validate() call); a core::ParameterError it throws becomes an

@@ -402,6 +402,7 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
   Metadata metadata = run_metadata(invocation, scene.file.string());
   for (const auto& m : scene.metadata) metadata.push_back(m);
   OutputBatch batch(scene.output_dir);
+  batch.track_as("simulate " + scene.name);
   write_simulate_outputs(scene, state, metadata, batch, flags.no_figures ? std::nullopt : gnuplot);
   const auto written = batch.commit();
 
@@ -414,7 +415,7 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
   for (const auto& entry : fs::directory_iterator(checkpoint_dir, ec))
     if (entry.path().filename().string().rfind(stale_prefix, 0) == 0) fs::remove(entry.path(), ec);
   print_summary(scene, state, totals);
-  for (const auto& path : written) fmt::print("wrote {}\n", path.string());
+  print_written(written, batch);
   if (keep && fs::exists(scene.checkpoint, ec)) fmt::print("kept {}\n", scene.checkpoint.string());
 }
 

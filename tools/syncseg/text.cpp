@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 
 namespace syncseg::tools {
 
@@ -105,6 +107,17 @@ std::string format_duration(double seconds) {
   const auto whole = static_cast<long long>(std::llround(seconds));
   if (whole < 3600) return fmt::format("{} min {:02} s", whole / 60, whole % 60);
   return fmt::format("{} h {:02} min", whole / 3600, (whole % 3600) / 60);
+}
+
+bool underflows_to_zero(std::string_view text) {
+  const std::string number(text);
+  if (number.find_first_of("123456789") == std::string::npos) return false;
+  if (number.substr(0, number.find_first_of("eE")).find_first_of("123456789") == std::string::npos)
+    return false;  // "0e5": zero written as zero
+  errno = 0;
+  char* end = nullptr;
+  const double x = std::strtod(number.c_str(), &end);
+  return end == number.c_str() + number.size() && errno == ERANGE && x == 0.0;
 }
 
 }  // namespace syncseg::tools

@@ -26,6 +26,10 @@ std::string shell_quote(std::string_view text);
 /// `text` with line breaks replaced by "; " so that an error stays on one line.
 std::string one_line(std::string_view text);
 
+/// True for a number written as non-zero that reads as 0 in double precision ("1e-999"):
+/// the parsers (CLI11, toml++) would take it as 0 without a word.
+bool underflows_to_zero(std::string_view text);
+
 /// A duration for humans: "850 ms", "12 s", "3 min 05 s", "2 h 10 min".
 std::string format_duration(double seconds);
 

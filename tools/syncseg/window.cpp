@@ -343,7 +343,8 @@ void run_window(const WindowFlags& flags, const Invocation& invocation) {
       if (!r.windows.unique.empty()) {
         const auto t1 = Clock::now();
         r.attractor = ps::unique_attractor_window(r.params, r.windows, run.attractor.basin, run.attractor.probe_step,
-                                                  run.attractor.resolution);
+                                                  run.attractor.resolution,
+                                                  [&](double fraction) { progress.update(done + fraction); });
         r.attractor_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
       } else {
         r.attractor = ps::AttractorWindow{};

@@ -155,7 +155,7 @@ AxisSpec read_axis(const SceneDocument& doc, const ps::OrbitParams& base) {
   if (a.spacing == "list") {
     a.values = doc.numbers("axis.values");
     if (a.values.empty()) doc.fail("axis.values", "key 'axis.values' is empty: spacing = \"list\" needs at least one value");
-    for (const double x : a.values) check(x, "axis.values");
+    for (std::size_t i = 0; i < a.values.size(); ++i) check(a.values[i], fmt::format("axis.values[{}]", i));
     std::sort(a.values.begin(), a.values.end());
     a.values.erase(std::unique(a.values.begin(), a.values.end()), a.values.end());
     a.log_scale = a.values.front() > 0.0 && a.values.back() / a.values.front() >= 10.0;
@@ -601,6 +601,7 @@ void run_map(const MapFlags& flags, const Invocation& invocation) {
   }
   const auto rows = closed_form_rows(map);
   OutputBatch batch(output_dir);
+  batch.track_as("windows-map " + name);
   write_map_csv(batch.stage("windows_map.csv"), metadata, axis, map, species);
   if (closed) write_closed_csv(batch.stage("closed_forms.csv"), metadata, axis, rows);
   if (figure) {
@@ -617,7 +618,7 @@ void run_map(const MapFlags& flags, const Invocation& invocation) {
   const auto written = batch.commit();
   print_text(name, axis, base, map, species, seconds);
   if (closed) print_closed_summary(rows, species);
-  for (const auto& p : written) fmt::print("wrote {}\n", p.string());
+  print_written(written, batch);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 // then the final motion is classified.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -70,9 +71,12 @@ struct AttractorWindow {
 /// interval is probed every `probe_step` in Γ (the attractor set can have holes: riding or
 /// longer-period attractors appear in narrow Γ ranges, so the probe must be fine), then every
 /// pass/fail change is bisected to `resolution` (absolute, in Γ). Holes narrower than the
-/// probe step can be missed; the report says so.
+/// probe step can be missed; the report says so. `progress` (may be empty) is called with the
+/// fraction of the probes done (the bisections after them are a few checks each); it must not
+/// throw.
 AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowReport& windows,
                                         const BasinOptions& basin = {}, double probe_step = 2e-3,
-                                        double resolution = 2.5e-4);
+                                        double resolution = 2.5e-4,
+                                        const std::function<void(double)>& progress = {});
 
 }  // namespace syncseg::ps
