@@ -36,14 +36,14 @@ void SystemParams::validate() const {
     // Two beads between the plates can be at most H apart vertically; H < 1 keeps the
     // layer single (no bead passes over another), which the 2D cell grid relies on.
     if (!(room < 1.0)) throw core::ParameterError("gap.H", room, "(0, 1): a single layer (h < 2 diameters)");
-    if (box < 3.0) throw core::ParameterError("box", box, ">= 3 (three cells across)");
+    if (!(box >= kMinBox)) throw core::ParameterError("box", box, kMinBoxReason);
     const double capacity = std::floor(box) * std::floor(box);
     if (double(n) > capacity)
       throw core::ParameterError("beads", double(n), "<= " + std::to_string(std::int64_t(capacity)) +
                                  " (floor(L)^2 for a box of " + std::to_string(box) + ")");
   } else {
     if (gravity != 0.0) throw core::ParameterError("gravity", gravity, "0 in the periodic cube");
-    if (box < 3.0) throw core::ParameterError("box", box, ">= 3 (three cells across)");
+    if (!(box >= kMinBox)) throw core::ParameterError("box", box, kMinBoxReason);
     const double capacity = std::pow(std::floor(box), 3);
     if (double(n) > capacity)
       throw core::ParameterError("beads", double(n), "<= floor(L)^3 = " + std::to_string(std::int64_t(capacity)));

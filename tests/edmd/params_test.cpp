@@ -188,7 +188,9 @@ TEST_CASE("params: box, drive and model parameters", "[params]") {
   require_rejected(p, "box");
   p.box = kNaN;
   require_rejected(p, "box");
-  p.box = 3.0;  // three cells across
+  p.box = 3.99;  // three cells across: refused (regression_small_box_test)
+  require_rejected(p, "box");
+  p.box = kMinBox;  // four cells across
   CHECK_NOTHROW(p.validate());
 
   p = small_bilayer();

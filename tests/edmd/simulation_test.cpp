@@ -457,23 +457,33 @@ TEST_CASE("simulation: a truncated checkpoint fails cleanly", "[simulation][chec
 
 TEST_CASE("simulation: beads crowding into one cell beyond its slots stay exact", "[simulation]") {
   // A cell holds four beads in fixed slots; more wait in a spill list that every scan
-  // reads too. Cube cells of side ~1 almost never need it, so make it happen: a box of 3
-  // cells of side 1.33 per axis, eight beads at the corners of a cube of side 1.05 inside
-  // the centre cell, and 19 more on the outer sites of a 3 x 3 x 3 lattice.
+  // reads too. Cube cells of side ~1 almost never need it, so make it happen: a box of 4
+  // cells of side 1.125 per axis, eight beads at the corners of a cube of side 1.05 inside
+  // cell (1, 1, 1), and more at the centres of the other cells that do not touch them.
   SystemParams p = elastic_cube(27, 0.25);
-  p.box = 3.99;
-  const double site[3] = {0.665, 1.995, 3.325}, inner[2] = {1.47, 2.52};
+  p.box = 4.5;
+  const double side = p.box / 4.0, centre = 1.5 * side, half = 0.525;
   std::vector<InitialBead> beads;
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> velocity(-1.0, 1.0);
   auto add = [&](double x, double y, double z) {
     beads.push_back({x, y, z, velocity(rng), velocity(rng), velocity(rng), 0});
   };
-  for (const double z : inner)
-    for (const double y : inner)
-      for (const double x : inner) add(x, y, z);
-  for (int k = 0; k < 27 && beads.size() < 27; ++k)
-    if (k != 13) add(site[k % 3], site[(k / 3) % 3], site[k / 9]);
+  for (const double dz : {-half, half})
+    for (const double dy : {-half, half})
+      for (const double dx : {-half, half}) add(centre + dx, centre + dy, centre + dz);
+  const std::size_t inner = beads.size();
+  for (int k = 0; k < 64; ++k) {
+    const double x = (k % 4 + 0.5) * side, y = ((k / 4) % 4 + 0.5) * side, z = (k / 16 + 0.5) * side;
+    bool clear = true;
+    for (std::size_t i = 0; i < inner; ++i) {
+      auto image = [&](double d) { return d - p.box * std::round(d / p.box); };
+      const double dx = image(x - beads[i].x), dy = image(y - beads[i].y), dz = image(z - beads[i].z);
+      clear = clear && dx * dx + dy * dy + dz * dz > 1.05 * 1.05;
+    }
+    if (clear) add(x, y, z);
+  }
+  p.counts = {std::int64_t(beads.size())};
   Simulation sim(p, beads);
   REQUIRE(sim.counters().crowded >= 4);  // the centre cell's fifth to eighth beads
   auto energy = [&] {
@@ -505,7 +515,7 @@ TEST_CASE("simulation: beads crowding into one cell beyond its slots stay exact"
 }
 
 TEST_CASE("simulation: a given initial configuration is checked", "[simulation]") {
-  SystemParams p = elastic_cube(8, 0.1);
+  SystemParams p = elastic_cube(8, 0.05);  // box 4.4: four cells across
   std::vector<InitialBead> beads;
   for (int k = 0; k < 8; ++k) beads.push_back({1.5 * (k % 2), 1.5 * ((k / 2) % 2), 1.5 * (k / 4), 0.1, 0.2, 0.3, 0});
   Simulation ok(p, beads);

@@ -175,6 +175,18 @@ TEST_CASE("simulate scene: bad values name the file, the line and the key") {
   CHECK_THAT(error_of("[observe.collision_angles]\nbins = 1\n"), StartsWith("scene.toml:2: key 'observe.collision_angles.bins'"));
 }
 
+TEST_CASE("simulate scene: default snapshot times a short run does not reach are dropped with a note") {
+  // As with --observe snapshots: the table without its times takes the paper's 0 .. 90.
+  const SimulateScene scene = read_scene("[run]\nt_end = 20\n[observe.snapshots]\n");
+  REQUIRE(scene.snapshots);
+  CHECK(scene.snapshots->times == std::vector<double>{0.0, 15.0});
+  REQUIRE(scene.notes.size() == 1);
+  CHECK_THAT(scene.notes[0], Contains("snapshots at t = 30, 50, 80, 90 dropped"));
+  // Times the scene gives itself must still fit its run.
+  CHECK_THAT(error_of("[run]\nt_end = 20\n[observe.snapshots]\ntimes = [0, 30]\n"),
+             Contains("allowed times <= run.t_end = 20"));
+}
+
 TEST_CASE("simulate scene: the fingerprint follows the physics, not the output locations") {
   const SimulateScene a = read_scene("[output]\ndir = \"a\"\n");
   const SimulateScene b = read_scene("[output]\ndir = \"b\"\n[run]\ncheckpoint = \"x.bin\"\nkeep_checkpoint = true\n");

@@ -63,6 +63,12 @@ Range Range::from_below(double lower, double upper) {
   return r;
 }
 
+Range Range::open(double lower, double upper) {
+  Range r = from_below(lower, upper);
+  r.lower_open_ = true;
+  return r;
+}
+
 Range Range::one_of(std::vector<std::string> choices) {
   Range r;
   r.choices_ = std::move(choices);
@@ -88,7 +94,8 @@ std::string Range::describe() const {
   }
   // fmt rather than "literal" + std::string&&, on which GCC 12 warns falsely (-Wrestrict).
   if (lower_ && upper_)
-    return fmt::format("[{}, {}{}", format_number(*lower_), format_number(*upper_), upper_open_ ? ")" : "]");
+    return fmt::format("{}{}, {}{}", lower_open_ ? "(" : "[", format_number(*lower_), format_number(*upper_),
+                       upper_open_ ? ")" : "]");
   if (lower_) return fmt::format("{} {}", lower_open_ ? ">" : ">=", format_number(*lower_));
   return "any";
 }

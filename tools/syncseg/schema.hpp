@@ -34,12 +34,13 @@ class Range {
   static Range at_least(double lower);           ///< [lower, inf)
   static Range between(double lower, double upper);  ///< [lower, upper]
   static Range from_below(double lower, double upper);  ///< [lower, upper)
+  static Range open(double lower, double upper);        ///< (lower, upper)
   static Range one_of(std::vector<std::string> choices);
 
   bool contains(double value) const noexcept;
   bool contains(std::string_view value) const;
   const std::vector<std::string>& choices() const noexcept { return choices_; }
-  /// "> 0", ">= 1", "[0, 1]", "[0, 1)", "one of \"beads\", \"species\"", "any"
+  /// "> 0", ">= 1", "[0, 1]", "[0, 1)", "(0, 1)", "one of \"beads\", \"species\"", "any"
   std::string describe() const;
 
  private:

@@ -277,7 +277,7 @@ void write_simulate_outputs(const SimulateScene& scene, const SimulateState& sta
                                          "horizontal plane and the line of centres (rad), theta_deg (degrees); count: "
                                          "collisions of that pair in the bin (all runs, t >= start); held: of count, those "
                                          "with a bead riding a plate (the plate takes part of the impulse); density: "
-                                         "count / (total of the pair x bin width), 1/rad; eps_eff: mean ratio of the "
+                                         "count / (total of the pair x bin width), 1/rad (nan: the pair never collided); eps_eff: mean ratio of the "
                                          "pair's horizontal kinetic energy after / before over the collisions not held "
                                          "(nan: none)"),
                   {"pair", "bin", "theta", "theta_deg", "count", "held", "density", "eps_eff"});
@@ -330,7 +330,7 @@ void write_simulate_outputs(const SimulateScene& scene, const SimulateState& sta
                   with_columns(metadata, "species; plate: bottom | top; bin; phase: bin centre, the plate phase "
                                          "omega t in [0, 2 pi) at the impact (rad); count: impacts (all runs, t >= "
                                          "start); density: count / (impacts of the species on that plate x bin "
-                                         "width), 1/rad"),
+                                         "width), 1/rad (nan: no impact of the species on that plate)"),
                   {"species", "plate", "bin", "phase", "count", "density"});
     for (std::size_t s = 0; s < n_species; ++s) {
       std::vector<Curve> curves;
@@ -495,6 +495,10 @@ std::vector<std::string> observer_summary(const SimulateScene& scene, const Simu
     for (const auto& [a, b] : species_pairs(scene.species_count())) {
       const std::size_t p = obs.pair_index(a, b);
       const std::int64_t held = obs.total_held(p);
+      if (obs.total(p) == 0) {
+        parts.push_back(fmt::format("{} none (n = 0)", pair_label(scene, a, b)));
+        continue;
+      }
       parts.push_back(fmt::format("{} {:.2f}° (n = {}{})", pair_label(scene, a, b), obs.mean_angle(p) * kDegree,
                                   obs.total(p), held ? fmt::format(", {} with a riding bead", held) : ""));
     }

@@ -46,9 +46,9 @@ TableSpec make_schema(const std::vector<std::string>& species) {
           integer_key("beads", paper.total(), Range::between(1, kMaxBeads), "",
                       "total beads, shared among the species by species.<name>.fraction (ignored when every "
                       "species sets beads)"),
-          number_key("box", paper.box, Range::greater_than(0), "bead diameters",
-                     "L: the periodic x-y box is L x L (at most floor(L)^2 beads)", true),
-          number_key("H", paper.room, Range::greater_than(0), "bead diameters",
+          number_key("box", paper.box, Range::at_least(edmd::kMinBox), "bead diameters",
+                     "L: the periodic x-y box is L x L (at most floor(L)^2 beads; at least four cells across)", true),
+          number_key("H", paper.room, Range::open(0, 1), "bead diameters",
                      "H = h - 1: the travel of a bead centre between the plates, < 1 (a single layer)", true),
           number_key("gravity", paper.gravity, Range::at_least(0), "bead diameters per time unit^2",
                      "g (980: time unit = s for 1 cm beads)", true),
@@ -413,10 +413,12 @@ SimulateScene read_simulate_scene(const SceneDocument& doc) {
     if (!std::is_sorted(s.times.begin(), s.times.end()))
       doc.fail("observe.snapshots.times", "key 'observe.snapshots.times' is out of range: allowed ascending times");
     if (s.times.back() > scene.t_end) {
-      // A scene's own times must fit its run; a shorter run asked for by a flag drops those
-      // it does not reach (with a note).
-      const std::string t_end_origin = doc.origin("run.t_end");
-      if (t_end_origin.rfind("--", 0) != 0)
+      // A scene's own times must fit its run; a shorter run asked for by a flag, or default
+      // times (e.g. from --observe snapshots), drop those it does not reach (with a note).
+      const bool default_times = !doc.has("observe.snapshots.times");  // not in the file, no flag
+      const std::string t_end_origin = default_times ? "the default observe.snapshots.times with run.t_end"
+                                                     : doc.origin("run.t_end");
+      if (!default_times && t_end_origin.rfind("--", 0) != 0)
         doc.fail("observe.snapshots.times",
                  fmt::format("key 'observe.snapshots.times' = {} is out of range: allowed times <= run.t_end = {}",
                              format_number(s.times.back()), format_number(scene.t_end)));

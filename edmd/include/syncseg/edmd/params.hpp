@@ -18,12 +18,18 @@ enum class Geometry : std::uint8_t {
 
 const char* to_string(Geometry g) noexcept;
 
+/// The smallest box: four cells (of side >= 1) across. With three, every cell neighbours
+/// every other, so a cell crossing brings no new cell to scan, and a pair that meets through
+/// the periodic image it was not predicted with is missed (beads then overlap).
+inline constexpr double kMinBox = 4.0;
+inline constexpr const char* kMinBoxReason = ">= 4 (four cells across)";
+
 struct SystemParams {
   Geometry geometry = Geometry::Bilayer;
   core::Drive drive;                     ///< Γ = 0.1, f = 50 (bilayer only)
   double room = 0.5;                     ///< H = h - 1 (bilayer only); > 0
   double gravity = 980.0;                ///< g >= 0 (0 in the cube)
-  double box = 60.0;                     ///< L; >= 3 cells
+  double box = 60.0;                     ///< L >= kMinBox
   core::RestitutionTable restitution;    ///< species names, plate ε per species, pair ε per pair
   std::vector<std::int64_t> counts{1568, 1568};  ///< beads per species (paper: 3136, half A, half B)
   /// TC model (Luding & McNamara 1998): a collision within tc of either bead's previous
