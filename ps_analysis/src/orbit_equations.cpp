@@ -194,9 +194,29 @@ OrbitFamily::Point OrbitFamily::solve_offset(double delta) const {
   offset_system(delta, R, d);
   Point p;
   p.offset = true;
-  // det R = det M (a row operation), ≈ 2σa(π² - 4)/π: no cancellation, zero only at δ = 0.
+  // Scale of M's rows, for the relative determinant (at g > 0 det R = det M).
+  double scale = R.row(0).norm() * (R.row(1) - R.row(0)).norm();
+  if (params_.gravity == 0.0) {
+    // At g = 0, d(1) = 0 and row 1 is O(a): divide it by a, exactly (sin a / a and
+    // (1 - cos a)/a = sin(a/2)·sinc(a/2) need no cancellation). The scaled row tends to
+    // (2r, π) at a = 0, so Γ(T1) is the asymmetric branch continued smoothly through
+    // T1 = T/2, where it meets the symmetric line in the pitchfork (tan φ1 = -4σ/π²).
+    // Unscaled, the solution of the nearly singular M was rounding noise that could take
+    // any Γ on the symmetric line: spurious asymmetric orbits below Γ_max.
+    const double a = params_.omega() * delta;
+    const auto sinc = [](double x) { return x == 0.0 ? 1.0 : std::sin(x) / x; };
+    const double r = (1.0 + params_.restitution) / (1.0 - params_.restitution);
+    const double sh = std::sin(0.5 * a);
+    const double one_plus_ca = 2.0 - 2.0 * sh * sh;
+    const double half = 0.5 * params_.period();
+    R(1, 0) = half * params_.omega() * sh * sinc(0.5 * a) + r * one_plus_ca;
+    R(1, 1) = params_.omega() * sinc(a) * (half - delta * r);
+    d(1) = 0.0;
+    scale = R.row(0).norm() * R.row(1).norm();
+  }
+  // det R = det M (a row operation), ≈ 2σa(π² - 4)/π: no cancellation, zero only at δ = 0
+  // (at g = 0 det R/a, zero nowhere near δ = 0).
   const double det = R(0, 0) * R(1, 1) - R(0, 1) * R(1, 0);
-  const double scale = R.row(0).norm() * (R.row(1) - R.row(0)).norm();  // rows of M
   p.det = scale > 0.0 ? det / scale : 0.0;
   p.regular = det != 0.0 && std::isfinite(det);
   if (!p.regular) return p;
@@ -220,11 +240,12 @@ OrbitFamily::Point OrbitFamily::at(double T1, double delta) const {
   p.det = scale > 0.0 ? M.determinant() / scale : 0.0;
   // Near T1 = T/2, the pole of Γ(T1) at g > 0, M is nearly singular and loses digits:
   // there the offset form in δ = T1 - T/2 is accurate to rounding and singular only at
-  // δ = 0. (At g = 0, T1 = T/2 is the symmetric family, treated separately by the orbit
-  // solver; M(T1) is kept there.) Only near the pole: as ε -> 1 both forms lose
+  // δ = 0. (At g = 0, T1 = T/2 is also where the symmetric line, treated separately by
+  // the orbit solver, meets the asymmetric branch; the offset form, row 1 divided by ωδ,
+  // is regular there and gives that branch.) Only near the pole: as ε -> 1 both forms lose
   // ~log10(1/(1-ε)) digits everywhere else, and the offset form's different noise there
   // made find_windows' refinement explode at ε = 1 - 1e-14.
-  if (params_.gravity > 0.0 && !(std::abs(p.det) >= kOffsetBelow) && std::abs(delta) < kOffsetWithin * params_.period())
+  if (!(std::abs(p.det) >= kOffsetBelow) && std::abs(delta) < kOffsetWithin * params_.period())
     return solve_offset(delta);
   // Elsewhere (T1 -> 0 or T, where Γ -> infinity) a relative determinant at rounding level.
   p.regular = std::abs(p.det) > 64.0 * std::numeric_limits<double>::epsilon();

@@ -32,11 +32,15 @@ constexpr double kSolverAgreement = 1e-9;
 // impacts themselves, not interior minima.
 constexpr double kEndExclusion = 1e-12;
 
-// Geometric samples T/2 ± T·2^-k, k in [first, last], around the pole of Γ(T1) at g > 0:
-// from about the uniform grid's spacing down to the resolution of T1 (ulp(T/2) ~ 2^-53 T):
-// the fold sits at δ/T ≈ 1.3(1-ε)g/(ω²H) from the pole, 3e-11 at ε = 1 - 1e-9, f = 50.
-constexpr int kPoleRefineFirst = 10;
-constexpr int kPoleRefineLast = 52;
+// The pole zone of Γ(T1) at g > 0, |T1 - T/2| < kPoleZone·T (as find_windows' log zone):
+// the fold sits at δ/T ≈ 1.3(1-ε)g/(ω²H) from the pole (3e-11 at ε = 1 - 1e-9, f = 50;
+// down to the 2e-15 OrbitParams::validate admits), a few ulps of T1 at worst. There the
+// family is sampled evenly in ln|δ| (a fold is O(1) wide in it; 4 per octave keeps the
+// two roots of a fold apart from its extremum) down to 2^-kPoleDeepest T, and roots are
+// bracketed in ln|δ|.
+constexpr double kPoleZone = 1e-3;
+constexpr int kPoleSamplesPerOctave = 4;
+constexpr int kPoleDeepest = 56;
 
 using QuietPolicy = boost::math::policies::policy<
     boost::math::policies::evaluation_error<boost::math::policies::ignore_error>,
@@ -87,24 +91,30 @@ std::string Admissibility::report() const {
   return out.str();
 }
 
-double flight_clearance(const core::FlightGap& gap, double tau) {
-  const auto& plates = gap.plates();
-  const double omega = plates.omega;
-  const double accel = plates.amplitude * omega * omega;
-  const double ratio = accel > 0.0 ? gap.gravity() / accel : kInf;
+namespace {
+
+// The least interior local minimum of either gap over (0, tau), given the gaps, the bottom
+// gap's rate and curvature as functions of the time s since the start at plate phase
+// phase0 (the top gap's rate is the bottom's negated, as the plates move together).
+// Critical points within start_exclusion of the start, or kEndExclusion·T of the end, are
+// the impacts themselves.
+template <class Bottom, class Top, class Rate>
+double least_interior_minimum(Bottom bottom, Top top, Rate rate, double bottom_curvature0, double omega,
+                              double amplitude, double gravity, double phase0, double tau, double start_exclusion) {
+  const double accel = amplitude * omega * omega;
+  const double ratio = accel > 0.0 ? gravity / accel : kInf;
   const double period = kTwoPi / omega;
   const double end_gap = kEndExclusion * period;
 
   // A departure with zero relative speed: the gap grows only if the curvature lets it.
   double least = kInf;
-  if (gap.bottom(0.0) <= 0.0 && gap.bottom_rate(0.0) == 0.0 && gap.bottom_curvature(0.0) < 0.0) least = 0.0;
-  if (gap.top(0.0) <= 0.0 && gap.top_rate(0.0) == 0.0 && gap.bottom_curvature(0.0) > 0.0) least = 0.0;
+  if (bottom(0.0) <= 0.0 && rate(0.0) == 0.0 && bottom_curvature0 < 0.0) least = 0.0;
+  if (top(0.0) <= 0.0 && rate(0.0) == 0.0 && bottom_curvature0 > 0.0) least = 0.0;
 
   // Piece ends: inflections of the gaps (sin φ = g/(Γω²)) inside (0, tau).
   std::vector<double> cuts{0.0};
   if (ratio < 1.0) {
     const double alpha = std::asin(ratio);
-    const double phase0 = gap.start_phase();
     const double turns_end = (phase0 + omega * tau) / kTwoPi + 1.0;
     for (double k = 0.0; k <= turns_end; k += 1.0)
       for (const double theta : {alpha, std::numbers::pi - alpha}) {
@@ -115,18 +125,74 @@ double flight_clearance(const core::FlightGap& gap, double tau) {
   cuts.push_back(tau);
   std::sort(cuts.begin(), cuts.end());
 
-  auto rate = [&](double s) { return gap.bottom_rate(s); };
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
     const double p = cuts[i], q = cuts[i + 1];
     if (q <= p) continue;
     const double rp = rate(p), rq = rate(q);
     if ((rp < 0.0) == (rq < 0.0) || rp == 0.0 || rq == 0.0) continue;
     const double c = bracketed_root(rate, p, q, rp, rq, 1e-16 * period);
-    if (c <= end_gap || c >= tau - end_gap) continue;
+    if (c <= start_exclusion || c >= tau - end_gap) continue;
     // Bottom rate - -> +: a minimum of the bottom gap; + -> -: a minimum of the top gap.
-    least = std::min(least, rp < 0.0 ? gap.bottom(c) : gap.top(c));
+    least = std::min(least, rp < 0.0 ? bottom(c) : top(c));
   }
   return least;
+}
+
+// sin x - x for |x| < 0.5 by its series (the difference loses ~log10(6/x²) digits): terms
+// down to x^17/17! < 1e-17 |x³/6| at |x| = 0.5.
+double sin_minus_x(double x) {
+  const double x2 = x * x;
+  double sum = 0.0, term = x;
+  for (int k = 1; k <= 8; ++k) {
+    term *= -x2 / double((2 * k) * (2 * k + 1));
+    sum += term;
+  }
+  return sum;
+}
+
+// The clearance of an orbit's flight that starts with an impact on `from` at phase phi0:
+// the gap to that plate is exactly 0 at s = 0 and its rate exactly ε times the impact's
+// approach speed (w - u = ε(u - v) by the impact law), where core's FlightGap recomputes
+// both from rounded heights and velocities (~1e-17 in the gap, ~1e-16 Γω in the rate). At
+// ε -> 0 the flight's minimum next to the departure is only ~Γ(φ1 - φ_c)³ deep (φ_c: where
+// the plate's deceleration reaches g), so that rounding moved the grazing end by ~1e-6 in
+// φ1 and made it depend on the sampling.
+double orbit_flight_clearance(const OrbitParams& params, double gamma, core::Plate from, double departure_rate,
+                              double phi0, double tau) {
+  const double omega = params.omega(), g = params.gravity, H = params.room;
+  const double s0 = std::sin(phi0), c0 = std::cos(phi0);
+  // Bottom-gap rate at the start: +ε a from the bottom plate; from the top the top gap
+  // grows at ε a, so the bottom gap's rate is its negative.
+  const double r0 = from == core::Plate::Bottom ? departure_rate : -departure_rate;
+  auto increment = [&](double s) {
+    const double x = omega * s;
+    const double h = std::sin(0.5 * x);
+    const double sin_mx = std::abs(x) < 0.5 ? sin_minus_x(x) : std::sin(x) - x;
+    return r0 * s - 0.5 * g * s * s - gamma * (s0 * (-2.0 * h * h) + c0 * sin_mx);
+  };
+  auto rate = [&](double s) {
+    const double x = omega * s;
+    const double h = std::sin(0.5 * x), c = std::cos(0.5 * x);
+    return r0 - g * s - gamma * omega * (c0 * (-2.0 * h * h) - s0 * (2.0 * h * c));
+  };
+  const double bottom0 = from == core::Plate::Bottom ? 0.0 : H, top0 = H - bottom0;
+  auto bottom = [&](double s) { return bottom0 + increment(s); };
+  auto top = [&](double s) { return top0 - increment(s); };
+  const double curvature0 = -g + gamma * omega * omega * s0;
+  const double phase0 = phi0 - kTwoPi * std::floor(phi0 / kTwoPi);  // in [0, 2π), for the cuts
+  // With the start exact, a minimum next to it is real, however close: at ε = 0 one at
+  // s ~ 2|κ0|/(Γω³) (κ0 the departure's relative curvature) marks a bead that cannot leave.
+  return least_interior_minimum(bottom, top, rate, curvature0, omega, gamma, g, phase0, tau, 0.0);
+}
+
+}  // namespace
+
+double flight_clearance(const core::FlightGap& gap, double tau) {
+  const auto& plates = gap.plates();
+  return least_interior_minimum([&](double s) { return gap.bottom(s); }, [&](double s) { return gap.top(s); },
+                                [&](double s) { return gap.bottom_rate(s); }, gap.bottom_curvature(0.0), plates.omega,
+                                plates.amplitude, gap.gravity(), gap.start_phase(), tau,
+                                kEndExclusion * kTwoPi / plates.omega);
 }
 
 Admissibility check_admissibility(const OrbitParams& params, const Orbit& o) {
@@ -140,8 +206,9 @@ Admissibility check_admissibility(const OrbitParams& params, const Orbit& o) {
   const core::PlateMotion plates = core::PlateMotion::of(bp);
   const core::FlightStart up{plates.contact_height(core::Plate::Bottom, o.phi1), o.w1, o.phi1};
   const core::FlightStart down{plates.contact_height(core::Plate::Top, o.phi2), o.w2, o.phi2};
-  const core::FlightGap gap_up(plates, params.gravity, up), gap_down(plates, params.gravity, down);
-  a.clearance = std::min(flight_clearance(gap_up, o.T1), flight_clearance(gap_down, o.T2));
+  const double eps = params.restitution;
+  a.clearance = std::min(orbit_flight_clearance(params, o.gamma, core::Plate::Bottom, eps * a.approach_bottom, o.phi1, o.T1),
+                         orbit_flight_clearance(params, o.gamma, core::Plate::Top, eps * a.approach_top, o.phi2, o.T2));
 
   const core::ContactSolver solver(bp);
   const double tol = kSolverAgreement * params.period();
@@ -250,73 +317,124 @@ OrbitSet all_orbits(const OrbitParams& params, double gamma, const OrbitSolverOp
   OrbitSet set;
   set.gamma = gamma;
   const double T = params.period();
-  const double tol = options.time_tolerance * T;
 
-  auto excess = [&](double T1) {
+  // Every sample and root is named by δ = T1 - T/2, exact: near the pole of Γ(T1) at g > 0
+  // the fold sits within ~1.3(1-ε)g/(ω²H)·T of T/2, a few ulps of T1 at worst.
+  auto excess = [&](double delta) {
     ++set.family_evaluations;
-    const auto p = family.at(T1);
+    const auto p = family.at_offset(delta);
     return p.regular ? p.gamma - gamma : std::numeric_limits<double>::quiet_NaN();
   };
-  std::vector<double> t;
-  for (int i = 0; i < options.grid; ++i)
-    t.push_back(T * (options.edge + (1.0 - 2.0 * options.edge) * double(i) / double(options.grid - 1)));
-  if (params.gravity > 0.0) {
-    // M(T1) is singular at T1 = T/2 for every g; at g > 0 that is a pole of Γ(T1), and
-    // the fold where the primary orbit is born approaches it as g/(Γω²) -> 0, within one
-    // uniform cell of it (f >~ 400 for ε = 0.5): the pair of orbits born there was then
-    // missed (the extremum search below straddled the pole). Geometric samples towards
-    // the pole put every such fold between finite samples.
-    for (int k = kPoleRefineFirst; k <= kPoleRefineLast; ++k) {
-      t.push_back(0.5 * T - std::ldexp(T, -k));
-      t.push_back(0.5 * T + std::ldexp(T, -k));
-    }
-    std::sort(t.begin(), t.end());
+  const bool pole = params.gravity > 0.0;
+  const double zone = kPoleZone * T;
+  std::vector<double> t;  // δ of the samples
+  for (int i = 0; i < options.grid; ++i) {
+    const double delta = T * (options.edge + (1.0 - 2.0 * options.edge) * double(i) / double(options.grid - 1)) - 0.5 * T;
+    if (!pole || std::abs(delta) > zone) t.push_back(delta);
   }
+  if (pole) {
+    // The pole zone, sampled evenly in ln|δ| on both sides, from its edge down past the
+    // closest fold validate() admits (2e-15 T).
+    for (int j = 0;; ++j) {
+      const double d = zone * std::exp2(-double(j) / kPoleSamplesPerOctave);
+      if (d < std::ldexp(T, -kPoleDeepest)) break;
+      t.push_back(-d);
+      t.push_back(d);
+    }
+  }
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
   const int n = int(t.size());
   std::vector<double> f(t.size());
   for (int i = 0; i < n; ++i) f[i] = excess(t[i]);
-  std::vector<double> roots;
+
+  // Each cell (or triple of samples) is searched in one coordinate x: u = ln|δ/T| when all
+  // its samples lie in the pole zone on one side (a fold ~1e-14 T from the pole is then
+  // O(1) wide, and the bracket tolerance is relative to δ), else δ/T.
+  struct Coord {
+    double side = 0.0;  // 0: x = δ/T; ±1: x = ln|δ/T| on that side of the pole
+    double T = 1.0;
+    double x(double delta) const { return side == 0.0 ? delta / T : std::log(std::abs(delta) / T); }
+    double delta(double x) const { return side == 0.0 ? x * T : side * T * std::exp(x); }
+  };
+  auto coord_for = [&](std::initializer_list<int> idx) {
+    Coord c;
+    c.T = T;
+    if (!pole) return c;
+    const double side = t[*idx.begin()] > 0.0 ? 1.0 : -1.0;
+    for (const int k : idx)
+      if (!(std::abs(t[k]) <= zone) || t[k] * side <= 0.0) return c;
+    c.side = side;
+    return c;
+  };
+  const double xtol = options.time_tolerance;  // in periods (linear) or relative in δ (log)
+  // A root at δ_a..δ_b within x in [xa, xb] (either order).
+  auto root_in = [&](const Coord& c, double xa, double xb, double fa, double fb) {
+    auto g = [&](double x) { return excess(c.delta(x)); };
+    if (xa > xb) {
+      std::swap(xa, xb);
+      std::swap(fa, fb);
+    }
+    return c.delta(bracketed_root(g, xa, xb, fa, fb, xtol));
+  };
+
+  std::vector<double> roots;  // δ
   for (int i = 0; i < n; ++i) {
     if (f[i] == 0.0) roots.push_back(t[i]);
     if (i + 1 < n && std::isfinite(f[i]) && std::isfinite(f[i + 1]) && f[i] != 0.0 && f[i + 1] != 0.0 &&
-        (f[i] < 0.0) != (f[i + 1] < 0.0))
-      roots.push_back(bracketed_root(excess, t[i], t[i + 1], f[i], f[i + 1], tol));
+        (f[i] < 0.0) != (f[i + 1] < 0.0)) {
+      const Coord c = coord_for({i, i + 1});
+      roots.push_back(root_in(c, c.x(t[i]), c.x(t[i + 1]), f[i], f[i + 1]));
+    }
     // Two roots hidden in the cells around a discrete extremum of Γ(T1).
     if (i > 0 && i + 1 < n && std::isfinite(f[i - 1]) && std::isfinite(f[i]) && std::isfinite(f[i + 1])) {
       const bool is_min = f[i] <= f[i - 1] && f[i] <= f[i + 1] && f[i] > 0.0 && f[i - 1] > 0.0 && f[i + 1] > 0.0;
       const bool is_max = f[i] >= f[i - 1] && f[i] >= f[i + 1] && f[i] < 0.0 && f[i - 1] < 0.0 && f[i + 1] < 0.0;
       if (is_min || is_max) {
+        const Coord c = coord_for({i - 1, i, i + 1});
         const double sign = is_min ? 1.0 : -1.0;
-        auto objective = [&](double T1) {
-          const double e = excess(T1);
+        auto objective = [&](double x) {
+          const double e = excess(c.delta(x));
           return std::isfinite(e) ? sign * e : kInf;
         };
+        double xa = c.x(t[i - 1]), xb = c.x(t[i + 1]), fa = f[i - 1], fb = f[i + 1];
+        if (xa > xb) {
+          std::swap(xa, xb);
+          std::swap(fa, fb);
+        }
         boost::uintmax_t iters = 200;
-        auto m = boost::math::tools::brent_find_minima(objective, t[i - 1], t[i + 1], 52, iters);
+        auto m = boost::math::tools::brent_find_minima(objective, xa, xb, 52, iters);
         if (!(m.second < 0.0)) {
-          // Brent's method can stop short of a sharp extremum (a fold next to the pole of
-          // Γ(T1) is ~1e-6 T wide): confirm by zooming on sampled minima.
-          const auto z = zoom_minimum(objective, t[i - 1], t[i + 1], tol);
+          // Brent's method can stop short of a sharp extremum: confirm by zooming on
+          // sampled minima.
+          const auto z = zoom_minimum(objective, xa, xb, xtol);
           if (z.second < m.second) m = z;
         }
         const double fm = sign * m.second;
         if (std::isfinite(fm) && (fm < 0.0) != (f[i] < 0.0)) {
-          roots.push_back(bracketed_root(excess, t[i - 1], m.first, f[i - 1], fm, tol));
-          roots.push_back(bracketed_root(excess, m.first, t[i + 1], fm, f[i + 1], tol));
+          roots.push_back(root_in(c, xa, m.first, fa, fm));
+          roots.push_back(root_in(c, m.first, xb, fm, fb));
         } else if (std::abs(fm) <= 1e-14 * std::max(gamma, 1e-300)) {
-          roots.push_back(m.first);  // a double root: Γ sits exactly on a fold
+          roots.push_back(c.delta(m.first));  // a double root: Γ sits exactly on a fold
         }
       }
     }
   }
+  // The same root found twice (from a sample and a bracket, or both sides of an extremum)
+  // differs by about the bracket tolerance: in T1 away from the pole, relative in δ in it.
+  auto root_tol = [&](double d) { return xtol * (pole && std::abs(d) <= zone ? std::abs(d) : T); };
   std::sort(roots.begin(), roots.end());
-  roots.erase(std::unique(roots.begin(), roots.end(), [&](double a, double b) { return std::abs(a - b) <= 4.0 * tol; }),
+  roots.erase(std::unique(roots.begin(), roots.end(),
+                          [&](double a, double b) { return std::abs(a - b) <= 4.0 * std::max(root_tol(a), root_tol(b)); }),
               roots.end());
 
-  for (const double T1 : roots) {
-    const auto p = family.at(T1);
+  for (const double delta : roots) {
+    // At g = 0 the family's point at T1 = T/2 is the pitchfork orbit, which the symmetric
+    // line below lists.
+    if (!pole && std::abs(delta) <= 4.0 * root_tol(delta)) continue;
+    const auto p = family.at_offset(delta);
     if (!p.regular) continue;
-    OrbitInfo info = analyse_orbit(params, complete_orbit(params, gamma, p.phi1, T1));
+    OrbitInfo info = analyse_orbit(params, complete_orbit(params, gamma, p.phi1, 0.5 * T + delta));
     if (options.polish) polish(params, info);
     set.orbits.push_back(info);
   }

@@ -22,10 +22,12 @@ using QuietPolicy = boost::math::policies::policy<
 constexpr double kParameterEdge = 1e-9;
 // Refinement depth for cells whose Γ moves too much between samples.
 constexpr int kMaxRefineDepth = 40;
-// At g = 0 the T1 family is singular at T1 = T/2, where the asymmetric branches meet the
-// symmetric line in the pitchfork; the family is not evaluated closer than this (in
-// periods). Γ there differs from the pitchfork's by O(this²), far below 1e-10.
-constexpr double kSymmetricExclusion = 1e-6;
+// At g = 0 the asymmetric branches of the T1 family meet the symmetric line at T1 = T/2 in
+// the pitchfork; the T1 family is not evaluated closer than this (in periods), so that its
+// pieces end there, apart from the symmetric line's. Γ there exceeds the pitchfork's by
+// ~6.5·this² relative (6.5e-16: rounding). (It was 1e-6 while M(T1) was used there: its
+// rounding noise, ~1e-16/this, was the larger error; the offset form has none.)
+constexpr double kSymmetricExclusion = 1e-8;
 // A point this close (relative) to a turning point of Γ is a fold rather than a pitchfork:
 // the test compares Γ on both sides at this offset of the parameter.
 constexpr double kTurningProbe = 1e-7;
@@ -196,10 +198,24 @@ class Scanner {
     WindowEnd end;
     const Sample at = sample(curve, best);
     const Sample a = sample(curve, bracket.first), b = sample(curve, bracket.second);
-    end.gamma = at.regular ? at.orbit.gamma : in.orbit.gamma;
-    end.orbit = at.regular ? at.orbit : in.orbit;
-    end.multipliers = at.regular ? at.multipliers : in.multipliers;
-    end.error = (a.regular && b.regular) ? std::abs(b.orbit.gamma - a.orbit.gamma) : std::abs(end.gamma - in.orbit.gamma);
+    // The bracket's midpoint can be irregular when the end is a singular point: then its
+    // regular end, not the scan's last good sample (a grid cell away).
+    const Sample& use = at.regular ? at : a.regular ? a : b.regular ? b : in;
+    end.gamma = use.orbit.gamma;
+    end.orbit = use.orbit;
+    end.multipliers = use.multipliers;
+    if (a.regular && b.regular) {
+      end.error = std::abs(b.orbit.gamma - a.orbit.gamma);
+    } else {
+      // One bracket end is irregular (the end is a singular point of the curve): the Γ change
+      // over twice the bracket's width on the regular side, not the distance to the scan's
+      // last good sample, which is a grid cell away (1e-7 relative at the g = 0 pitchfork).
+      const Sample& good = a.regular ? a : b;
+      const double width = bracket.second - bracket.first;
+      const Sample back = sample(curve, good.p + (a.regular ? -2.0 : 2.0) * width);
+      end.error = good.regular && back.regular ? std::abs(good.orbit.gamma - back.orbit.gamma)
+                                               : std::abs(end.gamma - in.orbit.gamma);
+    }
     // Never below the rounding of Γ itself (at a fold Γ is flat across the bracket).
     end.error = std::max(end.error, 4.0 * std::numeric_limits<double>::epsilon() * end.gamma);
     end.kind = which < 0 ? curve.irregular_kind : kind_of(which);
@@ -219,7 +235,11 @@ class Scanner {
     if (depth >= kMaxRefineDepth || !a.regular || !b.regular) return;
     const double g_top = options_.gamma_high;
     if (std::min(a.orbit.gamma, b.orbit.gamma) > g_top) return;
-    const bool jump = std::abs(a.orbit.gamma - b.orbit.gamma) > options_.max_gamma_step * g_top;
+    // The step is relative to the cell's own Γ, not to the range's top: relative to
+    // gamma_high = 100 a cell could span Γ 0.0815..0.0835 and hide a period-doubling gap
+    // there between two stable samples, so the window depended on the searched range.
+    const double g_cell = std::max(std::min(a.orbit.gamma, b.orbit.gamma), options_.gamma_low);
+    const bool jump = std::abs(a.orbit.gamma - b.orbit.gamma) > options_.max_gamma_step * g_cell;
     // Two sign changes of one indicator hidden in a cell show as a mismatch of goodness
     // only sometimes; a Γ jump is the reliable refinement signal.
     if (!jump) return;

@@ -19,3 +19,11 @@ syncseg_add_test(ps_regression_basin_start_below_plate_test
                  SOURCES regression_basin_start_below_plate_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
 syncseg_add_test(ps_regression_window_near_pole_test
                  SOURCES regression_window_near_pole_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_orbits_pole_zone_test
+                 SOURCES regression_orbits_pole_zone_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_orbits_below_pitchfork_test
+                 SOURCES regression_orbits_below_pitchfork_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_window_range_test
+                 SOURCES regression_window_range_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_window_grazing_departure_test
+                 SOURCES regression_window_grazing_departure_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)

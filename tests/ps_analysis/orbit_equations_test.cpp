@@ -259,7 +259,14 @@ TEST_CASE("the family's linear structure: M(T1) is independent of H and g, c is 
   Eigen::Vector2d c;
   OrbitFamily(c0).system(0.5 * c0.period(), M, c);
   CHECK(std::abs(M.determinant()) <= 64 * test::kRound * M.row(0).norm() * M.row(1).norm());
-  CHECK_FALSE(OrbitFamily(c0).at(0.5 * c0.period()).regular);
+  // M is singular there, but at(), in the offset form with row 1 divided by ωδ, is regular:
+  // the asymmetric branch's limit, the pitchfork orbit, tan φ1 = -4σ/π² (README §4).
+  const OrbitFamily::Point pf = OrbitFamily(c0).at(0.5 * c0.period());
+  CHECK(pf.regular);
+  const double sigma = 0.5 * std::numbers::pi * (1 + c0.restitution) / (1 - c0.restitution);
+  CHECK(std::tan(pf.phi1) == Approx(-4.0 * sigma / (std::numbers::pi * std::numbers::pi)).epsilon(1e-13));
+  const double pi2 = std::numbers::pi * std::numbers::pi;
+  CHECK(pf.gamma == Approx(c0.room * std::sqrt(16 * sigma * sigma + pi2 * pi2) / (2 * sigma * (pi2 - 4))).epsilon(1e-13));
   // At g = 0 the right-hand side is consistent there: c lies in the range of M.
   const double cross = M(0, 0) * c(1) - M(1, 0) * c(0);
   CHECK(std::abs(cross) <= 1e-12 * M.norm() * c.norm());

@@ -61,9 +61,13 @@ TEST_CASE("regression: at eps = 0.9999 the window's low end does not move with f
   OrbitParams p;
   p.restitution = 0.9999;
   p.frequency = 1000.0;
-  const WindowReport low_f = find_windows(p);
+  // The fold (Γ ≈ 8.6e-6) lies below the default range's 1e-4; the window is clipped to
+  // the searched range (once sampling relative to gamma_high hid that and reported it).
+  WindowOptions o;
+  o.gamma_low = 1e-7;
+  const WindowReport low_f = find_windows(p, o);
   p.frequency = 1e4;
-  const WindowReport high_f = find_windows(p);
+  const WindowReport high_f = find_windows(p, o);
   INFO(low_f.report() << high_f.report());
   REQUIRE(low_f.stable);
   REQUIRE(high_f.stable);

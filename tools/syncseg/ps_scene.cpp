@@ -100,7 +100,7 @@ TableSpec ps_window_table() {
                      "searched Gamma range: high end (> gamma_low)", true),
           integer_key("grid", w.grid, Range::between(64, 1e7), "", "samples of the family parameter T1"),
           number_key("max_gamma_step", w.max_gamma_step, Range::between(1e-9, 0.5), "",
-                     "samples are refined until Gamma moves less than this (relative to gamma_high)", true),
+                     "samples are refined until Gamma moves less than this, relative to the Gamma there", true),
           number_key("parameter_tolerance", w.parameter_tolerance, Range::between(1e-17, 1e-6), "periods",
                      "final bracket on the family parameter at each window end", true),
       });

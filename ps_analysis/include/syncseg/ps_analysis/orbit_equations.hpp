@@ -78,8 +78,9 @@ class OrbitFamily {
     double det = 0.0;      ///< det M(T1), scaled by the norms of its rows
     Eigen::Vector2d y = Eigen::Vector2d::Zero();
   };
-  /// The family at T1: M(T1) y = c(T1), or, at g > 0 within 1e-3 T of T/2 where M is nearly
-  /// singular (|det| below 1e-3 of its rows' norms), the offset form at δ = T1 - T/2 (exact).
+  /// The family at T1: M(T1) y = c(T1), or, within 1e-3 T of T/2 where M is nearly
+  /// singular (|det| below 1e-3 of its rows' norms), the offset form at δ = T1 - T/2 (exact;
+  /// at g = 0 with row 1 divided by ωδ, regular at δ = 0: the asymmetric branch there).
   Point at(double T1) const;
   /// The family at T1 = T/2 + δ, with δ resolved below ulp(T/2): as at(T/2 + δ) where M is
   /// well conditioned, the offset form at this δ elsewhere.

@@ -2,8 +2,9 @@
 // All admissible period-1 orbits at one parameter point (ε, H, Γ, f, g).
 //
 // Route: the orbit family Γ(T1) (orbit_equations.hpp) is sampled on a grid over
-// T1 in (0, T) (at g > 0 refined geometrically towards the pole of Γ(T1) at T1 = T/2,
-// next to which the primary orbit's fold lies at high f); every solution of Γ(T1) = Γ is
+// T1 in (0, T) (at g > 0, within 1e-3 T of the pole of Γ(T1) at T1 = T/2, next to which
+// the primary orbit's fold lies as ε -> 1 or f -> ∞, evenly in ln|T1 - T/2| and bracketed
+// in it); every solution of Γ(T1) = Γ is
 // bracketed by a sign change (or, for two roots hidden inside one cell, by the cell's
 // local extremum of Γ(T1), located with Brent's method and, when that finds no crossing,
 // a sampled zoom), then refined with TOMS748. At g = 0 the symmetric orbits form a

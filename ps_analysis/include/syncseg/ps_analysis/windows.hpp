@@ -26,7 +26,10 @@ struct WindowOptions {
   double gamma_low = 1e-4;         ///< searched Γ range [low, high]; > 0
   double gamma_high = 1.0;
   int grid = 4096;                 ///< samples of the family parameter; >= 64
-  double max_gamma_step = 2e-3;    ///< samples are refined until Γ moves less than this (relative to high) between them
+  /// Samples are refined until Γ moves less than this, relative to the cell's own Γ (not
+  /// to gamma_high: the result must not depend on the searched range), between them. 5e-3
+  /// costs about what 2e-3 relative to gamma_high = 1 did at the paper's parameters.
+  double max_gamma_step = 5e-3;
   double parameter_tolerance = 1e-15;  ///< final bracket on the family parameter, in periods
   void validate() const;
 };
