@@ -187,6 +187,17 @@ TEST_CASE("simulate scene: default snapshot times a short run does not reach are
              Contains("allowed times <= run.t_end = 20"));
 }
 
+TEST_CASE("simulate scene: a tc below the default with inelastic pairs gets a note, elastic or one bead none") {
+  const SimulateScene low = read_scene("[system]\ntc = 1e-7\n");
+  REQUIRE(low.notes.size() == 1);
+  CHECK_THAT(low.notes[0], StartsWith("note: scene.toml:2: system.tc = 1e-07 is below 1e-05: inelastic beads pressed"));
+  CHECK(read_scene("[system]\ntc = 1e-5\n").notes.empty());
+  CHECK(read_scene("[system]\ntc = 0\nbeads = 1\n").notes.empty());
+  CHECK(read_scene("[system]\ntc = 0\n[species.A]\nrestitution = 1\n[species.B]\nrestitution = 1\n[pairs]\n"
+                   "AB = 1\n")
+            .notes.empty());
+}
+
 TEST_CASE("simulate scene: the fingerprint follows the physics, not the output locations") {
   const SimulateScene a = read_scene("[output]\ndir = \"a\"\n");
   const SimulateScene b = read_scene("[output]\ndir = \"b\"\n[run]\ncheckpoint = \"x.bin\"\nkeep_checkpoint = true\n");
