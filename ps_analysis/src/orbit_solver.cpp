@@ -32,13 +32,11 @@ constexpr double kSolverAgreement = 1e-9;
 // impacts themselves, not interior minima.
 constexpr double kEndExclusion = 1e-12;
 
-// The pole zone of Γ(T1) at g > 0, |T1 - T/2| < kPoleZone·T (as find_windows' log zone):
-// the fold sits at δ/T ≈ 1.3(1-ε)g/(ω²H) from the pole (3e-11 at ε = 1 - 1e-9, f = 50;
-// down to the 2e-15 OrbitParams::validate admits), a few ulps of T1 at worst. There the
-// family is sampled evenly in ln|δ| (a fold is O(1) wide in it; 4 per octave keeps the
+// In the pole zone of Γ(T1) at g > 0 (kPoleZone, shared with find_windows) the fold sits
+// at δ/T ≈ 1.3(1-ε)g/(ω²H) from the pole (3e-11 at ε = 1 - 1e-9, f = 50; down to the
+// 2e-15 OrbitParams::validate admits), a few ulps of T1 at worst. There the family is sampled evenly in ln|δ| (a fold is O(1) wide in it; 4 per octave keeps the
 // two roots of a fold apart from its extremum) down to 2^-kPoleDeepest T, and roots are
 // bracketed in ln|δ|.
-constexpr double kPoleZone = 1e-3;
 constexpr int kPoleSamplesPerOctave = 4;
 constexpr int kPoleDeepest = 56;
 

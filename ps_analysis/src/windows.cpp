@@ -41,10 +41,6 @@ constexpr double kOffCentreSplit = 0.375;
 // region was never refined and a piece could be joined across the pole.
 constexpr int kPoleRefineFirst = 8;
 constexpr int kPoleRefineLast = 53;
-// Within this distance of the pole (in periods) a window end is root-found in u = ln|δ/T|
-// instead of T1/T: the fold there is only ~1.3(1-ε)g/(ω²H)·T wide, and an absolute
-// tolerance of 1e-15 T in T1 left Γ at the fold off by O((1e-15 T/δ)²) (1e-3 at f = 1e8).
-constexpr double kLogZone = 1e-3;
 
 enum Indicator : int { kLow, kHigh, kApproachBottom, kApproachTop, kClearance, kMarginPlus, kMarginMinus, kSolver, kCount };
 
@@ -144,7 +140,7 @@ class Scanner {
   // The boundary between a good sample `in` and a bad sample `out`.
   WindowEnd boundary(const Curve& curve, const Sample& in, const Sample& out) const {
     const double din = in.p - 0.5, dout = out.p - 0.5;  // exact
-    if (curve.orbit_at_offset && din * dout > 0.0 && std::max(std::abs(din), std::abs(dout)) < kLogZone) {
+    if (curve.orbit_at_offset && din * dout > 0.0 && std::max(std::abs(din), std::abs(dout)) < kPoleZone) {
       // Near the pole: the same search on the curve u -> T1 = T/2 ± T e^u (relative
       // resolution in δ, tolerance 1e-15 in u; lo/hi set the turning probe to 1e-7 in u).
       const double sign = din > 0.0 ? 1.0 : -1.0;

@@ -364,14 +364,14 @@ SimulateScene read_simulate_scene(const SceneDocument& doc) {
   doc.validate_with([&] { p.validate(); }, key_for);
   // Below the default, TC may not cover the chains of collisions that resolve a bead pressed
   // on a riding one, and their overlap can grow (README, known limits): say so up front.
-  constexpr double kSafeTc = 1e-5;  // every scene of a 500-scene fuzz passed at this tc
+  const double safe_tc = edmd::SystemParams{}.tc;  // the default: a 500-scene fuzz all passed at it
   bool inelastic_pairs = false;
   for (const auto& row : table.pair)
     for (const double e : row) inelastic_pairs = inelastic_pairs || e < 1.0;
-  if (p.tc < kSafeTc && p.total() > 1 && inelastic_pairs)
+  if (p.tc < safe_tc && p.total() > 1 && inelastic_pairs)
     scene.notes.push_back(fmt::format("note: {}: system.tc = {} is below {}: inelastic beads pressed on one another "
                                       "may overlap (README, known limits); the invariant checks will say so",
-                                      doc.origin("system.tc"), format_number(p.tc), format_number(kSafeTc)));
+                                      doc.origin("system.tc"), format_number(p.tc), format_number(safe_tc)));
 
   // The run.
   scene.t_end = doc.number("run.t_end");

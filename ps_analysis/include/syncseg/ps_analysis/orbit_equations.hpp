@@ -56,6 +56,12 @@ Eigen::Vector3d orbit_residuals(const OrbitParams& params, double gamma, double 
 /// The scaled size of a residual vector: |r_i| / (Γω) for (i), / (H + Γ) for (ii), (iii).
 double scaled_residual(const OrbitParams& params, double gamma, const Eigen::Vector3d& r);
 
+/// The pole zone of Γ(T1) at g > 0: within |T1 - T/2| < kPoleZone·T the window scan and
+/// all_orbits search in u = ln|δ/T| (δ = T1 - T/2) instead of T1/T. The fold there is only
+/// ~1.3(1-ε)g/(ω²H)·T wide, and an absolute tolerance of 1e-15 T in T1 left Γ at the fold
+/// off by O((1e-15 T/δ)²) (1e-3 at f = 1e8) or merged its two orbits.
+inline constexpr double kPoleZone = 1e-3;
+
 /// The family of all period-1 orbits at fixed (ε, H, f, g), parametrized by T1.
 class OrbitFamily {
  public:
