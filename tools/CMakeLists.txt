@@ -6,6 +6,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)  # phase-diagram runs its points on several threads
 
 # The version stamped into every output header: PROJECT_VERSION plus `git describe`
 # when it is cheaply available at configure time (an empty string otherwise).
@@ -43,6 +44,7 @@ add_library(syncseg_tools STATIC
   syncseg/ps_scene.cpp
   syncseg/window.cpp
   syncseg/orbit.cpp
+  syncseg/regions_figure.cpp
   syncseg/windows_map.cpp
   syncseg/fig3.cpp
   syncseg/bench_ps.cpp
@@ -52,6 +54,7 @@ add_library(syncseg_tools STATIC
   syncseg/simulate_figures.cpp
   syncseg/simulate_outputs.cpp
   syncseg/simulate.cpp
+  syncseg/phase_diagram.cpp
   syncseg/bench_edmd.cpp)
 target_compile_features(syncseg_tools PUBLIC cxx_std_20)
 # Headers are included as "syncseg/<file>.hpp" (core's are "syncseg/core/<file>.hpp").
@@ -59,7 +62,7 @@ target_include_directories(syncseg_tools
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(syncseg_tools
-  PUBLIC syncseg::core syncseg::ps_analysis syncseg::edmd CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt
+  PUBLIC syncseg::core syncseg::ps_analysis syncseg::edmd CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt Threads::Threads
   PRIVATE $<BUILD_INTERFACE:syncseg_build_flags>)
 
 add_executable(syncseg syncseg/main.cpp)

@@ -25,3 +25,7 @@ add_dependencies(tools_ps_cli_test syncseg)
 syncseg_add_test(tools_simulate_test SOURCES tools_simulate_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_simulate_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_simulate_test syncseg)
+# `syncseg phase-diagram` end to end (bad scenes, predicted regions, threads, --resume).
+syncseg_add_test(tools_phase_diagram_test SOURCES tools_phase_diagram_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_phase_diagram_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_phase_diagram_test syncseg)

@@ -33,6 +33,7 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 using Catch::Matchers::EndsWith;
 using syncseg_test::read_all;
+using syncseg_test::lines_of;
 using syncseg_test::Result;
 using syncseg_test::Workspace;
 
@@ -55,13 +56,6 @@ std::string error_of(const std::string& text, std::vector<std::string> species =
 }
 
 bool have_gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
 
 // A CSV without the header lines that differ between two runs of one scene.
 std::string without_run_lines(const std::string& csv) {

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   register_windows_map(app, invocation);
   register_fig3(app, invocation);
   register_simulate(app, invocation);
+  register_phase_diagram(app, invocation);
   register_bench(app, invocation);
   return run_app(app, argc, argv);
 }

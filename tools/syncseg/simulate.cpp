@@ -409,11 +409,7 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
   std::error_code ec;
   const bool keep = scene.keep_checkpoint;
   if (!keep) fs::remove(scene.checkpoint, ec);
-  // Temporaries of checkpoints a killed process was writing.
-  const fs::path checkpoint_dir = scene.checkpoint.parent_path().empty() ? fs::path(".") : scene.checkpoint.parent_path();
-  const std::string stale_prefix = "." + scene.checkpoint.filename().string() + ".tmp-";
-  for (const auto& entry : fs::directory_iterator(checkpoint_dir, ec))
-    if (entry.path().filename().string().rfind(stale_prefix, 0) == 0) fs::remove(entry.path(), ec);
+  remove_checkpoint_temporaries(scene.checkpoint);
   print_summary(scene, state, totals);
   print_written(written, batch);
   if (keep && fs::exists(scene.checkpoint, ec)) fmt::print("kept {}\n", scene.checkpoint.string());

@@ -147,4 +147,17 @@ std::string read_checkpoint_file(const fs::path& path) {
   return payload;
 }
 
+void remove_checkpoint_temporaries(const std::filesystem::path& path) noexcept {
+  std::error_code ec;
+  const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  std::string stale_prefix = ".";  // appended, not "." + name + ...: GCC 12 warns falsely (-Wrestrict) on that
+  stale_prefix += path.filename().string();
+  stale_prefix += ".tmp-";
+  std::vector<std::filesystem::path> stale;
+  for (auto it = std::filesystem::directory_iterator(dir, ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec))
+    if (it->path().filename().string().rfind(stale_prefix, 0) == 0) stale.push_back(it->path());
+  for (const auto& p : stale) std::filesystem::remove(p, ec);
+}
+
 }  // namespace syncseg::tools

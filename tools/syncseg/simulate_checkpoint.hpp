@@ -68,6 +68,9 @@ std::uint64_t fnv1a(std::string_view bytes) noexcept;
 /// `path`, creating its directory. Throws RunError.
 void write_checkpoint_file(const std::filesystem::path& path, const std::string& payload);
 
+/// Remove the temporaries of checkpoints at `path` that a killed process was writing.
+void remove_checkpoint_temporaries(const std::filesystem::path& path) noexcept;
+
 /// The payload of a checkpoint written by write_checkpoint_file. Throws InputError when
 /// the file is missing, not a checkpoint, or damaged.
 std::string read_checkpoint_file(const std::filesystem::path& path);

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -23,6 +24,7 @@ namespace {
 constexpr double kMaxBeads = 2147483648.0;  // 2^31, edmd's limit
 constexpr double kMaxTime = 1e7;
 constexpr double kMaxRuns = 1000;
+constexpr double kSweepTEnd = 20.0;  // a phase-diagram point: the paper's two Fig. 6 cases are told apart by then
 
 // The paper's plate restitution for its two species; any other name defaults to A's.
 double default_restitution(const std::string& species) { return species == "B" ? 0.8 : 0.5; }
@@ -36,7 +38,13 @@ std::vector<KeySpec> figure_request_keys(std::int64_t width, std::int64_t height
   return keys;
 }
 
-TableSpec make_schema(const std::vector<std::string>& species) {
+TableSpec output_table() {
+  return table_spec("output", "where to write",
+                    {string_key("dir", "", Range::any(), "output directory, created; \"\" for out/<name>")});
+}
+
+TableSpec make_schema(const std::vector<std::string>& species, SceneFlavour flavour) {
+  const bool sweep = flavour == SceneFlavour::PhaseDiagram;
   const edmd::SystemParams paper = edmd::paper_bilayer();
   const std::string speed_unit = "bead diameters per time unit";
 
@@ -105,22 +113,32 @@ TableSpec make_schema(const std::vector<std::string>& species) {
     }
 
   TableSpec run = table_spec(
-      "run", "the run: its length, independent seeds, checkpoints and invariant checks",
+      "run", sweep ? "each run of each point: its length, independent seeds, the sweep's checkpoint, invariant checks"
+                   : "the run: its length, independent seeds, checkpoints and invariant checks",
       {
-          number_key("t_end", 90.0, Range::between(1e-9, kMaxTime), "time units", "simulated time of each run, from 0"),
+          number_key("t_end", sweep ? kSweepTEnd : 90.0, Range::between(1e-9, kMaxTime), "time units",
+                     sweep ? "simulated time of each run, from 0; the verdict is taken at its end"
+                           : "simulated time of each run, from 0"),
           integer_key("runs", 1, Range::between(1, kMaxRuns), "",
-                      "independent runs (seeds system.seed + k) for error bars (the paper's Fig. 6: over ten)"),
-          number_key("checkpoint_interval", 0.0, Range::at_least(0), "time units",
-                     "a checkpoint every this much simulated time; 0: t_end / 20"),
-          boolean_key("checkpoints", true, "write the checkpoints (the run is the same either way)"),
-          string_key("checkpoint", "", Range::any(), "checkpoint file; \"\" for <output dir>/checkpoint.bin"),
-          boolean_key("keep_checkpoint", false, "keep the last checkpoint after a successful run (--keep-checkpoint)"),
-          number_key("invariant_checks", 0.0, Range::at_least(0), "time units",
-                     "check overlaps, plate penetrations and missed events every this much time, and at the end; "
-                     "0: t_end / 10"),
-          number_key("invariant_tolerance", 1e-9, Range::between(1e-15, 1e-2), "bead diameters",
-                     "largest overlap or penetration that passes"),
+                      sweep ? "independent runs (seeds system.seed + k) per point"
+                            : "independent runs (seeds system.seed + k) for error bars (the paper's Fig. 6: over ten)"),
       });
+  if (!sweep)
+    run.keys.push_back(number_key("checkpoint_interval", 0.0, Range::at_least(0), "time units",
+                                  "a checkpoint every this much simulated time; 0: t_end / 20"));
+  for (auto& k : std::vector<KeySpec>{
+           boolean_key("checkpoints", true,
+                       sweep ? "write the sweep's checkpoint after each finished run (the results are the same either way)"
+                             : "write the checkpoints (the run is the same either way)"),
+           string_key("checkpoint", "", Range::any(), "checkpoint file; \"\" for <output dir>/checkpoint.bin"),
+           boolean_key("keep_checkpoint", false, "keep the last checkpoint after a successful run (--keep-checkpoint)"),
+           number_key("invariant_checks", 0.0, Range::at_least(0), "time units",
+                      "check overlaps, plate penetrations and missed events every this much time, and at the end; "
+                      "0: t_end / 10"),
+           number_key("invariant_tolerance", 1e-9, Range::between(1e-15, 1e-2), "bead diameters",
+                      "largest overlap or penetration that passes"),
+       })
+    run.keys.push_back(std::move(k));
 
   TableSpec snapshots = table_spec(
       "snapshots", "bead configurations (species, position, velocity, id) as extended XYZ, and the x-y projection",
@@ -156,42 +174,58 @@ TableSpec make_schema(const std::vector<std::string>& species) {
   for (auto& k : figure_request_keys(1000, 650, "a histogram per species (both plates)")) phases.keys.push_back(std::move(k));
 
   const edmd::SegregationOptions seg;
+  std::vector<KeySpec> verdict_keys = {
+      number_key("tile", seg.tile, Range::at_least(1), "bead diameters", "tile side (<= box / 2)", true),
+      number_key("interval", seg.interval, Range::greater_than(0), "time units", "time between samples", true),
+      number_key("start", seg.start, Range::at_least(0), "time units", "first sample", true),
+      integer_key("relabellings", seg.relabellings, Range::between(19, 100000), "",
+                  "random relabellings M for the verdict (p >= 1/(M+1))"),
+      number_key("threshold", seg.threshold, Range::greater_than(0), "",
+                 "S / mean(S_relabelled) above which (and above every relabelling) the state is segregated", true),
+  };
+  std::vector<KeySpec> mobility_keys = {
+      integer_key("mobility_bins", seg.mobility_bins, Range::between(2, 1000), "", "bins of psi in [-1, 1]"),
+      number_key("early_from", seg.early_from, Range::at_least(0), "time units", "early window of the mobility", true),
+      number_key("early_to", seg.early_to, Range::at_least(0), "time units", "... to (> early_from)", true),
+      number_key("late_from", seg.late_from, Range::at_least(0), "time units", "late window: from here to the end", true),
+  };
+  const KeySpec relabel_seed = integer_key("seed", std::int64_t(seg.seed), Range::between(0, 9.007199254740992e15), "",
+                                           "seed of the relabellings");
   TableSpec segregation = table_spec(
       "segregation",
       "the x-y order parameter psi on square tiles: S(t) against random relabellings, the characteristic length "
       "L(t) and its power-law fit, the mobility against psi, and the segregated/mixed verdict (the paper's Fig. 6)",
-      {
-          number_key("tile", seg.tile, Range::at_least(1), "bead diameters", "tile side (<= box / 2)", true),
-          number_key("interval", seg.interval, Range::greater_than(0), "time units", "time between samples", true),
-          number_key("start", seg.start, Range::at_least(0), "time units", "first sample", true),
-          integer_key("relabellings", seg.relabellings, Range::between(19, 100000), "",
-                      "random relabellings M for the verdict (p >= 1/(M+1))"),
-          number_key("threshold", seg.threshold, Range::greater_than(0), "",
-                     "S / mean(S_relabelled) above which (and above every relabelling) the state is segregated", true),
-          integer_key("mobility_bins", seg.mobility_bins, Range::between(2, 1000), "", "bins of psi in [-1, 1]"),
-          number_key("early_from", seg.early_from, Range::at_least(0), "time units", "early window of the mobility", true),
-          number_key("early_to", seg.early_to, Range::at_least(0), "time units", "... to (> early_from)", true),
-          number_key("late_from", seg.late_from, Range::at_least(0), "time units", "late window: from here to the end", true),
-          integer_key("seed", std::int64_t(seg.seed), Range::between(0, 9.007199254740992e15), "",
-                      "seed of the relabellings"),
-          number_key("fit_from", 1.0, Range::at_least(0), "time units", "L(t) is fitted by a power law over t >= this"),
-      },
-      true);
+      verdict_keys, true);
+  for (auto& k : mobility_keys) segregation.keys.push_back(std::move(k));
+  segregation.keys.push_back(relabel_seed);
+  segregation.keys.push_back(
+      number_key("fit_from", 1.0, Range::at_least(0), "time units", "L(t) is fitted by a power law over t >= this"));
   for (auto& k : figure_request_keys(1100, 750, "L(t) with error bars (and the mobility as a second PNG)"))
     segregation.keys.push_back(std::move(k));
-
-  TableSpec observe = table_spec("observe", "what to record: each table present is one observer (none: no per-event cost)", {});
-  observe.tables = {snapshots, angles, phases, segregation};
-
-  TableSpec output = table_spec("output", "where to write",
-                                {string_key("dir", "", Range::any(), "output directory, created; \"\" for out/<name>")});
+  // The sweep's verdict is taken once, at each run's end: no sample times to choose.
+  std::vector<KeySpec> end_verdict_keys;
+  for (const auto& k : verdict_keys)
+    if (k.name != "interval" && k.name != "start") end_verdict_keys.push_back(k);
+  end_verdict_keys.push_back(relabel_seed);
+  TableSpec verdict = table_spec(
+      "verdict",
+      "the segregated/mixed verdict of each run, taken at its end: S, the occupancy-weighted mean square of psi = "
+      "(n_A - n_B)/(n_A + n_B) on square tiles, against random relabellings of the species (edmd::SegregationObserver)",
+      end_verdict_keys);
 
   TableSpec root;
   root.keys = {
       string_key("name", "", Range::any(), "scene name: default output dir out/<name>; \"\" for the file name"),
       string_key("description", "", Range::any(), "free text, copied to output headers"),
   };
-  root.tables = {system, drive, species_table, pairs, run, observe, output};
+  if (sweep) {
+    root.tables = {system, species_table, pairs, run, verdict,
+                   table_spec("observe", "what to draw: each table present is one output", {}), output_table()};
+    return root;
+  }
+  TableSpec observe = table_spec("observe", "what to record: each table present is one observer (none: no per-event cost)", {});
+  observe.tables = {snapshots, angles, phases, segregation};
+  root.tables = {system, drive, species_table, pairs, run, observe, output_table()};
   return root;
 }
 
@@ -238,14 +272,16 @@ std::vector<std::string> scene_species(const std::filesystem::path& file) {
   return names;
 }
 
-std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::string>& species) {
-  return std::make_shared<const TableSpec>(make_schema(species));
+std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::string>& species,
+                                                       SceneFlavour flavour) {
+  return std::make_shared<const TableSpec>(make_schema(species, flavour));
 }
 
-SimulateScene read_simulate_scene(const SceneDocument& doc) {
+SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour) {
+  const bool sweep = flavour == SceneFlavour::PhaseDiagram;
   SimulateScene scene;
   scene.file = doc.file();
-  scene.name = ps_scene_name(doc, "simulate");
+  scene.name = ps_scene_name(doc, sweep ? "phase_diagram" : "simulate");
   scene.description = doc.string("description");
   const std::string dir = doc.string("output.dir");
   scene.output_dir = dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(dir);
@@ -260,8 +296,10 @@ SimulateScene read_simulate_scene(const SceneDocument& doc) {
   p.roughness = doc.number("system.roughness");
   p.seed = std::uint64_t(doc.integer("system.seed"));
   p.initial_speed = doc.number("system.initial_speed");
-  p.drive.amplitude = doc.number("drive.amplitude");
-  p.drive.frequency = doc.number("drive.frequency");
+  if (!sweep) {
+    p.drive.amplitude = doc.number("drive.amplitude");
+    p.drive.frequency = doc.number("drive.frequency");
+  }
 
   // Species, their plate restitution and their counts.
   const std::vector<std::string> names = doc.entries("species");
@@ -376,7 +414,7 @@ SimulateScene read_simulate_scene(const SceneDocument& doc) {
   // The run.
   scene.t_end = doc.number("run.t_end");
   scene.runs = int(doc.integer("run.runs"));
-  const double ci = doc.number("run.checkpoint_interval");
+  const double ci = sweep ? 0.0 : doc.number("run.checkpoint_interval");
   scene.checkpoint_interval = ci > 0.0 ? ci : scene.t_end / 20.0;
   scene.write_checkpoints = doc.boolean("run.checkpoints");
   scene.keep_checkpoint = doc.boolean("run.keep_checkpoint");
@@ -458,27 +496,41 @@ SimulateScene read_simulate_scene(const SceneDocument& doc) {
     h.figure = read_figure_request(doc, "observe.plate_phases");
     scene.plate_phases = h;
   }
-  if (doc.has("observe.segregation")) {
+  const std::string seg_table = sweep ? "verdict" : "observe.segregation";
+  if (sweep || doc.has(seg_table)) {
     SegregationRequest r;
     edmd::SegregationOptions& o = r.options;
-    o.tile = doc.number("observe.segregation.tile");
-    o.interval = doc.number("observe.segregation.interval");
-    o.start = doc.number("observe.segregation.start");
-    o.relabellings = int(doc.integer("observe.segregation.relabellings"));
-    o.threshold = doc.number("observe.segregation.threshold");
-    o.mobility_bins = int(doc.integer("observe.segregation.mobility_bins"));
-    o.early_from = doc.number("observe.segregation.early_from");
-    o.early_to = doc.number("observe.segregation.early_to");
-    o.late_from = doc.number("observe.segregation.late_from");
-    o.seed = std::uint64_t(doc.integer("observe.segregation.seed"));
-    r.fit_from = doc.number("observe.segregation.fit_from");
-    r.figure = read_figure_request(doc, "observe.segregation");
-    doc.validate_with([&] { o.validate(p.box); });
-    if (n < 2) doc.fail("observe.segregation", "[observe.segregation] needs at least two species");
+    const auto key = [&](const char* leaf) { return seg_table + "." + leaf; };
+    o.tile = doc.number(key("tile"));
+    // The sweep samples once, at t_end (the verdict's time); simulate on its grid of times.
+    o.interval = sweep ? scene.t_end : doc.number(key("interval"));
+    o.start = sweep ? scene.t_end : doc.number(key("start"));
+    o.relabellings = int(doc.integer(key("relabellings")));
+    o.threshold = doc.number(key("threshold"));
+    o.seed = std::uint64_t(doc.integer(key("seed")));
+    if (sweep) {
+      // No mobility windows: only the verdict is asked for. (late_from beyond any run.)
+      o.early_from = 0.0;
+      o.early_to = std::numeric_limits<double>::min();
+      o.late_from = std::numeric_limits<double>::max();
+      r.figure.enabled = false;
+    } else {
+      o.mobility_bins = int(doc.integer(key("mobility_bins")));
+      o.early_from = doc.number(key("early_from"));
+      o.early_to = doc.number(key("early_to"));
+      o.late_from = doc.number(key("late_from"));
+      r.fit_from = doc.number(key("fit_from"));
+      r.figure = read_figure_request(doc, seg_table);
+    }
+    std::map<std::string, std::string> seg_keys;
+    for (const char* leaf : {"tile", "interval", "start", "relabellings", "threshold", "early_from", "early_to",
+                             "late_from", "mobility_bins"})
+      seg_keys[std::string("observe.segregation.") + leaf] = key(leaf);
+    doc.validate_with([&] { o.validate(p.box); }, seg_keys);
+    if (n < 2) doc.fail(sweep ? "species" : seg_table, fmt::format("[{}] needs at least two species", seg_table));
     if (o.start > scene.t_end)
-      doc.fail("observe.segregation.start",
-               fmt::format("key 'observe.segregation.start' = {} is out of range: allowed <= run.t_end = {}",
-                           format_number(o.start), format_number(scene.t_end)));
+      doc.fail(key("start"), fmt::format("key '{}' = {} is out of range: allowed <= run.t_end = {}", key("start"),
+                                         format_number(o.start), format_number(scene.t_end)));
     scene.segregation = r;
   }
 
@@ -516,9 +568,11 @@ SimulateScene read_simulate_scene(const SceneDocument& doc) {
   scene.metadata.push_back({"derived.plate_spacing", format_number(p.room + 1.0), "bead diameters"});
   scene.metadata.push_back(
       {"derived.area_fraction", format_number(double(total) * std::numbers::pi / 4.0 / (p.box * p.box)), ""});
-  scene.metadata.push_back({"derived.period", format_number(period), "time units"});
-  scene.metadata.push_back({"derived.peak_acceleration_over_g",
-                            p.gravity > 0.0 ? format_number(p.drive.peak_acceleration() / p.gravity) : "inf", ""});
+  if (!sweep) {
+    scene.metadata.push_back({"derived.period", format_number(period), "time units"});
+    scene.metadata.push_back({"derived.peak_acceleration_over_g",
+                              p.gravity > 0.0 ? format_number(p.drive.peak_acceleration() / p.gravity) : "inf", ""});
+  }
 
   for (const auto& m : scene.metadata)
     if (shapes_run(m.key)) scene.fingerprint += m.key + " = " + m.value + "\n";

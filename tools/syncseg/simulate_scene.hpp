@@ -85,11 +85,22 @@ struct SimulateScene {
 /// them), or the default A, B when it names none (or there is no file).
 std::vector<std::string> scene_species(const std::filesystem::path& file);
 
-/// The declared keys of a simulate scene whose species are `species`.
-std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::string>& species);
+/// Simulate: a `syncseg simulate` scene. PhaseDiagram: the bilayer part of a
+/// `syncseg phase-diagram` scene: no [drive] (each point of the sweep sets it), a [verdict]
+/// table instead of [observe.*] (the segregation observer that each run always has), no
+/// checkpoint_interval (the sweep checkpoints between runs), an empty [observe] table for
+/// the sweep's own outputs, and t_end 20 by default.
+enum class SceneFlavour { Simulate, PhaseDiagram };
+
+/// The declared keys of a scene whose species are `species`.
+std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::string>& species,
+                                                       SceneFlavour flavour = SceneFlavour::Simulate);
 
 /// Read a checked document (doc.check(*simulate_scene_schema(...)) first). Physics and
 /// observer options are validated by edmd's validate(); errors are InputError at the key.
-SimulateScene read_simulate_scene(const SceneDocument& doc);
+/// PhaseDiagram: the drive is left at the paper's (the caller sets it per point and
+/// validates), `segregation` is always set (from [verdict]), and no derived drive values
+/// are added to the metadata.
+SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour = SceneFlavour::Simulate);
 
 }  // namespace syncseg::tools

@@ -30,6 +30,9 @@ void register_fig3(CLI::App& app, const Invocation& invocation);
 /// `syncseg simulate [scene.toml] [--resume] [flags]`: the many-bead bilayer (Figs. 4, 5, 6).
 void register_simulate(CLI::App& app, const Invocation& invocation);
 
+/// `syncseg phase-diagram [scene.toml] [--resume] [--jobs N]`: Fig. 7 by simulation, against the prediction.
+void register_phase_diagram(CLI::App& app, const Invocation& invocation);
+
 /// `syncseg bench <what>`: the group of benchmarks (bench.cpp).
 void register_bench(CLI::App& app, const Invocation& invocation);
 /// `syncseg bench core`: first-contact solves/s and one-bead collisions/s with the error achieved.

@@ -1,0 +1,231 @@
+// `syncseg phase-diagram` end to end: bad scenes refused with the key and nothing written;
+// the predicted region of each point against the paper's windows (known answers from
+// `syncseg window data/scenes/paper.toml`); the same results on one thread and on two;
+// a resumed sweep reusing the finished runs of a smaller grid gives what a fresh sweep
+// gives, and so does one killed with SIGKILL mid-sweep and resumed; and (long) the two cases of Fig. 6 told apart as the prediction says.
+
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_workspace.hpp"
+#include "syncseg/text.hpp"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using syncseg_test::read_all;
+using syncseg_test::lines_of;
+using syncseg_test::Workspace;
+
+namespace {
+
+// The paper's windows at f = 50 (unique period-1 level): A 0.0524714-0.2328680, B
+// 0.0178126-0.1912602. So Γ = 0.1 has both in PS, 0.2 only A, 0.25 neither.
+constexpr const char* kPoints = "--frequencies 50 --amplitudes 0.25,0.1,0.2";
+
+// Small and short: the verdicts of such runs mean little, the plumbing is what is tested.
+const char* kTinyScene = R"(name = "tiny"
+[system]
+beads = 64
+box = 8
+[run]
+t_end = 0.3
+[verdict]
+relabellings = 19
+tile = 2
+[output]
+dir = "results"
+)";
+
+// The data rows (and the column row) of a CSV, without its "# key = value" header.
+std::vector<std::string> data_rows(const std::string& csv) {
+  std::vector<std::string> out;
+  for (const auto& line : lines_of(csv))
+    if (!line.empty() && line[0] != '#') out.push_back(line);
+  return out;
+}
+
+// Column `name` of each data row, keyed by the row's first two fields (f, gamma).
+std::map<std::string, std::string> column(const std::string& csv, const std::string& name) {
+  const auto rows = data_rows(csv);
+  std::map<std::string, std::string> out;
+  if (rows.empty()) return out;
+  const auto header = syncseg::tools::split(rows[0], ',');
+  const auto at = std::size_t(std::find(header.begin(), header.end(), name) - header.begin());
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    const auto f = syncseg::tools::split(rows[k], ',');
+    if (at < f.size()) out[f[0] + "," + f[1]] = f[at];
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("phase-diagram: bad scenes and flags are refused with the key, and nothing is written", "[tools][cli]") {
+  Workspace ws("phase_bad");
+  struct Case {
+    std::string scene, flags, message;
+  };
+  const std::vector<Case> cases = {
+      {"[drive]\namplitude = 0.1\n", "", "unknown key 'drive'"},
+      {"[grid]\namplitudes = [0.1, -1]\n", "", "key 'grid.amplitudes' element 2 = -1 is out of range"},
+      {"[grid]\nfrequencies = []\n", "", "key 'grid.frequencies' is empty"},
+      {"[observe.snapshots]\n", "", "unknown key 'observe.snapshots'"},
+      {"[verdict]\ntile = 40\n", "", "verdict.tile"},
+      {"[run]\nchekpoints = false\n", "", "did you mean 'run.checkpoints'"},
+      {"[species.A]\n", "", "at least two species"},
+      {"", "--jobs -1", "--jobs"},
+      {"", "--frequencies 50,0", "element 2 = 0"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.scene << " " << c.flags);
+    ws.write("bad.toml", std::string("[output]\ndir = \"never\"\n") + c.scene);
+    const auto r = ws.run("phase-diagram bad.toml -q " + c.flags);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Contains(c.message));
+    CHECK(lines_of(r.err).size() == 1);
+    CHECK_FALSE(fs::exists(ws.dir() / "never"));
+  }
+}
+
+TEST_CASE("phase-diagram: outputs, the predicted regions of the paper's windows, and one thread = two",
+          "[tools][cli]") {
+  Workspace ws("phase_outputs");
+  ws.write("tiny.toml", kTinyScene);
+  const auto one = ws.run(std::string("phase-diagram tiny.toml -q --no-figures --jobs 1 ") + kPoints);
+  INFO(one.err);
+  REQUIRE(one.status == 0);
+  const std::string points = read_all(ws.dir() / "results/phase_diagram.csv");
+  const std::string runs = read_all(ws.dir() / "results/phase_diagram_runs.csv");
+  CHECK_THAT(points, Contains("# system.beads = 64"));
+  CHECK_THAT(points, Contains("# prediction.level = unique period-1"));
+  CHECK(data_rows(points).size() == 4);  // the column row and three points
+  CHECK(data_rows(runs).size() == 4);
+  const auto region = column(points, "predicted_region");
+  CHECK(region.at("50,0.1") == "all");
+  CHECK(region.at("50,0.2") == "only_A");
+  CHECK(region.at("50,0.25") == "none");
+  const auto expected = column(points, "expected");
+  CHECK(expected.at("50,0.1") == "segregated");
+  CHECK(expected.at("50,0.2") == "open");
+  CHECK(expected.at("50,0.25") == "mixed");
+  const auto accel = column(points, "gamma_omega2_over_g");
+  CHECK(std::stod(accel.at("50,0.1")) == Approx(0.1 * std::pow(2 * M_PI * 50, 2) / 980).epsilon(1e-12));
+  for (const auto& [key, checks] : column(runs, "invariant_checks")) CHECK(std::stoi(checks) >= 10);
+  for (const auto& [key, t] : column(runs, "verdict_time")) CHECK(t == "0.3");  // the verdict is the end's
+  CHECK_THAT(one.out, Contains("A and B in PS"));
+  CHECK_THAT(one.out, Contains("only A in PS"));
+  CHECK_THAT(one.out, Contains("agreement:"));
+
+  const auto two = ws.run(std::string("phase-diagram tiny.toml -q --no-figures --jobs 2 --out results2 ") + kPoints);
+  REQUIRE(two.status == 0);
+  CHECK(data_rows(read_all(ws.dir() / "results2/phase_diagram.csv")) == data_rows(points));
+  CHECK(data_rows(read_all(ws.dir() / "results2/phase_diagram_runs.csv")) == data_rows(runs));
+  CHECK_FALSE(fs::exists(ws.dir() / "results/checkpoint.bin"));  // removed after a successful sweep
+}
+
+TEST_CASE("phase-diagram: --resume reuses the finished runs of a smaller grid and ends as a fresh sweep",
+          "[tools][cli]") {
+  Workspace ws("phase_resume");
+  ws.write("tiny.toml", kTinyScene);
+  const auto first = ws.run("phase-diagram tiny.toml -q --no-figures --keep-checkpoint --frequencies 50 --amplitudes 0.1,0.2");
+  INFO(first.err);
+  REQUIRE(first.status == 0);
+  REQUIRE(fs::exists(ws.dir() / "results/checkpoint.bin"));
+  const auto resumed = ws.run(std::string("phase-diagram tiny.toml -q --no-figures --resume ") + kPoints);
+  INFO(resumed.err);
+  REQUIRE(resumed.status == 0);
+  CHECK_THAT(resumed.err, Contains("resumed: 2 of 3 runs"));
+  CHECK_THAT(resumed.out, Contains("runs: 1 simulated"));
+  const auto fresh = ws.run(std::string("phase-diagram tiny.toml -q --no-figures --out fresh ") + kPoints);
+  REQUIRE(fresh.status == 0);
+  CHECK(data_rows(read_all(ws.dir() / "results/phase_diagram_runs.csv")) ==
+        data_rows(read_all(ws.dir() / "fresh/phase_diagram_runs.csv")));
+  CHECK(data_rows(read_all(ws.dir() / "results/phase_diagram.csv")) ==
+        data_rows(read_all(ws.dir() / "fresh/phase_diagram.csv")));
+
+  // Runs of another physics are not reused: the checkpoint is refused, naming the key.
+  REQUIRE(ws.run("phase-diagram tiny.toml -q --no-figures --keep-checkpoint --frequencies 50 --amplitudes 0.1").status == 0);
+  const auto other = ws.run("phase-diagram tiny.toml -q --no-figures --resume --t-end 0.2 --frequencies 50 --amplitudes 0.1");
+  CHECK(other.status == 2);
+  CHECK_THAT(other.err, Contains("run.t_end = 0.3 there, run.t_end = 0.2 now"));
+}
+
+TEST_CASE("phase-diagram: a sweep killed with SIGKILL and resumed ends as the uninterrupted sweep", "[tools][cli]") {
+  // Six runs of about 0.1-0.3 s each, on one thread: the kill falls between checkpoints.
+  const std::string args = "--frequencies 50,70 --amplitudes 0.1,0.2,0.25 --t-end 1 --jobs 1";
+  Workspace ws("phase_killed");
+  ws.write("tiny.toml", kTinyScene);
+  const auto reference = ws.run("phase-diagram tiny.toml -q --no-figures --out reference " + args);
+  INFO(reference.err);
+  REQUIRE(reference.status == 0);
+
+  const fs::path checkpoint = ws.dir() / "results" / "checkpoint.bin";
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    if (chdir(ws.dir().c_str()) != 0) _exit(127);
+    if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(127);
+    execl(SYNCSEG_PROGRAM, SYNCSEG_PROGRAM, "phase-diagram", "tiny.toml", "-q", "--no-figures", "--frequencies",
+          "50,70", "--amplitudes", "0.1,0.2,0.25", "--t-end", "1", "--jobs", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(checkpoint) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  REQUIRE(kill(pid, SIGKILL) == 0);
+  int status = 0;
+  REQUIRE(waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFSIGNALED(status));  // killed, not finished
+  REQUIRE(fs::exists(checkpoint));
+  CHECK_FALSE(fs::exists(ws.dir() / "results" / "phase_diagram.csv"));  // no output of a killed sweep
+
+  const auto resumed = ws.run("phase-diagram tiny.toml -q --no-figures --resume " + args);
+  INFO(resumed.err);
+  REQUIRE(resumed.status == 0);
+  CHECK_THAT(resumed.err, Contains("resumed: "));
+  CHECK(data_rows(read_all(ws.dir() / "results/phase_diagram_runs.csv")) ==
+        data_rows(read_all(ws.dir() / "reference/phase_diagram_runs.csv")));
+  CHECK(data_rows(read_all(ws.dir() / "results/phase_diagram.csv")) ==
+        data_rows(read_all(ws.dir() / "reference/phase_diagram.csv")));
+  CHECK_FALSE(fs::exists(checkpoint));
+  for (const auto& e : fs::directory_iterator(ws.dir() / "results")) CHECK_FALSE(syncseg_test::is_leftover_temporary(e.path()));
+}
+
+TEST_CASE("phase-diagram: the two cases of Fig. 6 are told apart as the prediction says (f = 50, Γ = 0.1 and 0.25)",
+          "[tools][cli][long]") {
+  Workspace ws("phase_fig6");
+  // 784 beads in 30 x 30 (the paper's area fraction) to t = 20, as tests/edmd/statistical_test.
+  ws.write("fig6.toml", R"(name = "fig6"
+[system]
+beads = 784
+box = 30
+[run]
+t_end = 20
+[verdict]
+[output]
+dir = "results"
+)");
+  const auto r = ws.run("phase-diagram fig6.toml -q --no-figures --jobs 2 --frequencies 50 --amplitudes 0.1,0.25");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const std::string points = read_all(ws.dir() / "results/phase_diagram.csv");
+  const auto verdict = column(points, "verdict");
+  CHECK(verdict.at("50,0.1") == "segregated");
+  CHECK(verdict.at("50,0.25") == "mixed");
+  const auto agrees = column(points, "agrees");
+  CHECK(agrees.at("50,0.1") == "yes");
+  CHECK(agrees.at("50,0.25") == "yes");
+  CHECK_THAT(r.out, Contains("agreement: 2 of 2 points"));
+}
