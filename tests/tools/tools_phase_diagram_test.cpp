@@ -77,7 +77,7 @@ TEST_CASE("phase-diagram: bad scenes and flags are refused with the key, and not
   struct Case {
     std::string scene, flags, message;
   };
-  const std::vector<Case> cases = {
+  std::vector<Case> cases = {
       {"[drive]\namplitude = 0.1\n", "", "unknown key 'drive'"},
       {"[grid]\namplitudes = [0.1, -1]\n", "", "key 'grid.amplitudes' element 2 = -1 is out of range"},
       {"[grid]\nfrequencies = []\n", "", "key 'grid.frequencies' is empty"},
@@ -87,7 +87,24 @@ TEST_CASE("phase-diagram: bad scenes and flags are refused with the key, and not
       {"[species.A]\n", "", "at least two species"},
       {"", "--jobs -1", "--jobs"},
       {"", "--frequencies 50,0", "element 2 = 0"},
+      // The analytic solver's own limit, at every grid frequency (not only the first).
+      {"", "--frequencies 50,1e9", "key 'grid.frequencies' element 2 = 1000000000 is out of range"},
+      // Windows are searched in [gamma_low, gamma_high]: outside, the prediction would be clipped.
+      {"[window]\ngamma_high = 0.15\n[grid]\namplitudes = [0.1, 0.2]\n", "",
+       "key 'grid.amplitudes' element 2 = 0.2 is out of range: allowed 0 or within"},
+      // A species without beads makes every verdict "mixed".
+      {"[species.A]\nbeads = 64\n[species.B]\nbeads = 0\n", "", "species B has no beads"},
+      {"", "--beads 1", "species B has no beads (system.beads = 1)"},
+      {"[grid]\nfrequencies = [50]\namplitudes = [0.1]\n[run]\nruns = 1000\n[observe.figure]\ngamma_max = 0.05\n", "",
+       "observe.figure.gamma_max"},
   };
+  // 101 x 11 x 1000 runs: refused before anything runs.
+  std::string many = "--runs 1000 --amplitudes 0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1 --frequencies 1";
+  for (int f = 2; f <= 101; ++f) {
+    many += ',';  // appended apart: GCC 12 warns falsely (-Wstringop-overflow) on "," + to_string
+    many += std::to_string(f);
+  }
+  cases.push_back({"", many, "= 1.11e+06 runs: allowed at most 1e+06 in one sweep"});
   for (const auto& c : cases) {
     INFO(c.scene << " " << c.flags);
     ws.write("bad.toml", std::string("[output]\ndir = \"never\"\n") + c.scene);
@@ -132,7 +149,45 @@ TEST_CASE("phase-diagram: outputs, the predicted regions of the paper's windows,
   REQUIRE(two.status == 0);
   CHECK(data_rows(read_all(ws.dir() / "results2/phase_diagram.csv")) == data_rows(points));
   CHECK(data_rows(read_all(ws.dir() / "results2/phase_diagram_runs.csv")) == data_rows(runs));
-  CHECK_FALSE(fs::exists(ws.dir() / "results/checkpoint.bin"));  // removed after a successful sweep
+  // The checkpoint stays by default (for a later --resume with more points); false removes it.
+  CHECK(fs::exists(ws.dir() / "results/checkpoint.bin"));
+  CHECK_THAT(one.out, Contains("checkpoint kept: results/checkpoint.bin (3 finished runs"));
+}
+
+TEST_CASE("phase-diagram: run.keep_checkpoint = false removes the sweep's checkpoint, and only its own",
+          "[tools][cli]") {
+  Workspace ws("phase_keep");
+  std::string scene = kTinyScene;
+  scene.replace(scene.find("t_end = 0.3"), 11, "t_end = 0.3\nkeep_checkpoint = false");
+  ws.write("tiny.toml", scene);
+  const auto r = ws.run("phase-diagram tiny.toml -q --no-figures --frequencies 50 --amplitudes 0.1");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_FALSE(fs::exists(ws.dir() / "results/checkpoint.bin"));
+  // With run.checkpoints = false a checkpoint found there is not this sweep's: it stays.
+  ws.write("other.bin", "not ours");
+  scene.replace(scene.find("keep_checkpoint = false"), 23, "checkpoints = false\ncheckpoint = \"other.bin\"");
+  ws.write("tiny.toml", scene);
+  const auto r2 = ws.run("phase-diagram tiny.toml -q --no-figures --frequencies 50 --amplitudes 0.1");
+  INFO(r2.err);
+  REQUIRE(r2.status == 0);
+  CHECK(read_all(ws.dir() / "other.bin") == "not ours");
+}
+
+// Regression: k * (t_end / 50) can round an ulp below t_end, and the verdict's sample at
+// t_end was then taken a chunk early and refused ("no segregation sample at t_end"); about
+// one t_end in eight failed so (0.11, 0.21, 0.41, 29, ...).
+TEST_CASE("phase-diagram: the verdict is taken at t_end for t_end values whose grid rounds below it", "[tools][cli]") {
+  Workspace ws("phase_t_end");
+  ws.write("tiny.toml", kTinyScene);
+  for (const char* t_end : {"0.11", "0.21", "0.41", "0.45"}) {
+    const auto r = ws.run(std::string("phase-diagram tiny.toml -q --no-figures --frequencies 50 --amplitudes 0.1 --t-end ") +
+                          t_end);
+    INFO(t_end << ": " << r.err);
+    REQUIRE(r.status == 0);
+    for (const auto& [key, t] : column(read_all(ws.dir() / "results/phase_diagram_runs.csv"), "verdict_time"))
+      CHECK(t == t_end);
+  }
 }
 
 TEST_CASE("phase-diagram: --resume reuses the finished runs of a smaller grid and ends as a fresh sweep",
@@ -154,6 +209,16 @@ TEST_CASE("phase-diagram: --resume reuses the finished runs of a smaller grid an
         data_rows(read_all(ws.dir() / "fresh/phase_diagram_runs.csv")));
   CHECK(data_rows(read_all(ws.dir() / "results/phase_diagram.csv")) ==
         data_rows(read_all(ws.dir() / "fresh/phase_diagram.csv")));
+
+  // A sweep of a subset reuses its run, and its summary counts only that run (the
+  // checkpoint holds three).
+  const auto subset = ws.run("phase-diagram tiny.toml -q --no-figures --resume --frequencies 50 --amplitudes 0.1");
+  INFO(subset.err);
+  REQUIRE(subset.status == 0);
+  CHECK_THAT(subset.out, Contains("runs: none simulated, all 1 from the checkpoint"));
+  const auto checks = column(read_all(ws.dir() / "results/phase_diagram_runs.csv"), "invariant_checks");
+  REQUIRE(checks.size() == 1);
+  CHECK_THAT(subset.out, Contains("invariant checks: " + checks.begin()->second + " passed"));
 
   // Runs of another physics are not reused: the checkpoint is refused, naming the key.
   REQUIRE(ws.run("phase-diagram tiny.toml -q --no-figures --keep-checkpoint --frequencies 50 --amplitudes 0.1").status == 0);
@@ -199,7 +264,6 @@ TEST_CASE("phase-diagram: a sweep killed with SIGKILL and resumed ends as the un
         data_rows(read_all(ws.dir() / "reference/phase_diagram_runs.csv")));
   CHECK(data_rows(read_all(ws.dir() / "results/phase_diagram.csv")) ==
         data_rows(read_all(ws.dir() / "reference/phase_diagram.csv")));
-  CHECK_FALSE(fs::exists(checkpoint));
   for (const auto& e : fs::directory_iterator(ws.dir() / "results")) CHECK_FALSE(syncseg_test::is_leftover_temporary(e.path()));
 }
 

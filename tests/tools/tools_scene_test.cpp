@@ -86,7 +86,7 @@ TEST_CASE("out-of-range values name the key, the value and the allowed range") {
           "scene.toml:2: key 'drive.amplitude' = 1e-999 underflows to 0 in double precision (allowed: 0, or a "
           "magnitude of at least 4.9e-324)");
     CHECK_THAT(error_of("[observe.snapshots]\ntimes = [0.0, -3e-400]\n"),
-               StartsWith("scene.toml:2: key 'observe.snapshots.times[1]' = -3e-400 underflows to 0"));
+               StartsWith("scene.toml:2: key 'observe.snapshots.times' element 2 = -3e-400 underflows to 0"));
     CHECK(error_of("[drive]\namplitude = 0.0e-999\n").empty());  // zero written as zero
   }
   SECTION("non-finite numbers are rejected") {

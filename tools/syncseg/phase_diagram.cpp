@@ -26,6 +26,7 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <system_error>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -62,6 +63,11 @@ constexpr double kMaxGridValues = 10000;  // per axis: more is a typo (each poin
 constexpr std::int64_t kMaxJobs = 256;
 // The checkpoint's own format (inside write_checkpoint_file's frame).
 constexpr std::uint32_t kSweepCheckpointFormat = 1;
+// Relative distance below t_end within which a chunk's end is t_end (a few ulps, far less
+// than any chunk: at most 10^6 invariant checks or 50 ticks per run).
+constexpr double kEndSnap = 1e-12;
+// Runs in one sweep: more is a typo (points x runs, each a simulation).
+constexpr double kMaxSweepRuns = 1e6;
 
 // The paper's Fig. 7 axes, coarsely: f from 20 to 100, Γ from 0.05 to 0.3.
 const std::vector<double> kDefaultFrequencies = {20, 30, 50, 70, 100};
@@ -193,10 +199,11 @@ RunResult get_result(BinaryReader& in) {
   return r;
 }
 
-// What a finished run depends on besides (f, Γ, k): every value that shapes a run (the
-// grid, the run count, outputs and the prediction's search excluded).
+// What a finished run depends on besides (f, Γ, k): the program's version and every value
+// that shapes a run (the grid, the run count, outputs and the prediction's search excluded).
 std::string run_fingerprint(const SimulateScene& scene) {
-  std::string out;
+  // The program's version too: another build's runs are not mixed into this one's tables.
+  std::string out = "program.version = " + program_version() + "\n";
   for (const auto& line : split(scene.fingerprint, '\n')) {
     if (line.empty()) continue;
     const std::string key = line.substr(0, line.find(" = "));
@@ -253,9 +260,10 @@ std::vector<RunResult> restore(const std::string& fingerprint, const std::string
 
 // One run of one point: the scene's bilayer at (f, Γ), seed system.seed + k, to t_end,
 // invariant checks on the scene's grid and at the end; `advance` is told the simulated
-// time done since its last call (for the progress line). Pure of I/O: safe on any thread.
-RunResult run_task(const SimulateScene& scene, const Task& task, const std::function<void(double)>& advance,
-                   const std::atomic<bool>& stop) {
+// time done since its last call (for the progress line); nothing when `stop` was raised
+// before the end (abandoned). Pure of I/O: safe on any thread.
+std::optional<RunResult> run_task(const SimulateScene& scene, const Task& task,
+                                  const std::function<void(double)>& advance, const std::atomic<bool>& stop) {
   const auto t0 = Clock::now();
   edmd::SystemParams p = scene.system;
   p.drive.amplitude = task.amplitude;
@@ -289,8 +297,11 @@ RunResult run_task(const SimulateScene& scene, const Task& task, const std::func
   double reported = 0.0;
   bool checked_at_end = false;
   while (sim.time() < scene.t_end && !stop.load(std::memory_order_relaxed)) {
-    const double t_check = double(next_check) * scene.invariant_interval;
-    const double t_tick = double(next_tick) * tick;
+    // A grid time within a rounding of t_end is t_end: the verdict's sample must fall in the
+    // last chunk, at t_end itself (k * (t_end / n) can come out an ulp short of it).
+    const auto on_grid = [&](double t) { return t >= scene.t_end * (1.0 - kEndSnap) ? scene.t_end : t; };
+    const double t_check = on_grid(double(next_check) * scene.invariant_interval);
+    const double t_tick = on_grid(double(next_tick) * tick);
     const double target = std::min({scene.t_end, t_check, t_tick});
     if (sim.run_until(target) != edmd::RunStatus::Completed)
       throw RunError(fmt::format("{} stopped at t = {}: {}", where(), format_number(sim.time()), sim.report()));
@@ -304,7 +315,7 @@ RunResult run_task(const SimulateScene& scene, const Task& task, const std::func
     reported = target;
     if (target >= scene.t_end) break;
   }
-  if (stop.load(std::memory_order_relaxed)) return r;  // abandoned: not recorded
+  if (sim.time() < scene.t_end && stop.load(std::memory_order_relaxed)) return std::nullopt;  // abandoned
   if (!checked_at_end) check();
   if (sim.counters().contact_failures > 0)
     throw RunError(fmt::format("{}: {} contact-solver failures", where(), sim.counters().contact_failures));
@@ -419,7 +430,8 @@ std::vector<Point> make_points(const std::vector<double>& frequencies, const std
       const double n = double(runs);
       pt.ratio_mean = sum / n;
       if (runs > 1) pt.ratio_error = std::sqrt(std::max(0.0, (sum2 - n * pt.ratio_mean * pt.ratio_mean) / (n - 1)) / n);
-      pt.region = mp != map.points.end() ? ps::classify(*mp, a) : ps::Region::None;
+      if (mp == map.points.end()) throw std::logic_error("phase-diagram: no window map point at a grid frequency");
+      pt.region = ps::classify(*mp, a);
       points.push_back(pt);
     }
   }
@@ -510,7 +522,7 @@ std::string figure_script(const FigureOptions& fig, const SceneDocument& doc, co
                                                format_number(size), colour, gnuplot_string(title)));
   };
   marks("segregated", 3, 2.6, "#ffb000", "simulated: segregated");
-  marks("mixed", 8, 2.2, "#e8e8ff", "simulated: mixed");
+  marks("mixed", 8, 2.2, "#3399ff", "simulated: mixed");
   marks("split", 6, 2.2, "#ff66cc", "simulated: split between runs");
   return regions_figure_script(fig, plot, map, names);
 }
@@ -539,7 +551,6 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   apply_flags(doc, flags);
   doc.check(*schema);
   const SimulateScene scene = read_simulate_scene(doc, SceneFlavour::PhaseDiagram);
-  for (const auto& note : scene.notes) std::cerr << note << "\n";
   std::vector<std::string> names;  // in the scene's order: the prediction's first species is names[0]
   for (std::size_t s = 0; s < scene.species_count(); ++s) names.push_back(scene.species_name(s));
   const std::vector<double> frequencies = grid_values(doc, "grid.frequencies");
@@ -556,6 +567,11 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
     }
   if (flags.jobs < 0 || flags.jobs > kMaxJobs)
     throw InputError(fmt::format("--jobs: {} is out of range: allowed 0 (every core) to {}", flags.jobs, kMaxJobs));
+  const double sweep_runs = double(frequencies.size()) * double(amplitudes.size()) * double(scene.runs);
+  if (sweep_runs > kMaxSweepRuns)
+    doc.fail("run.runs", fmt::format("{} frequencies x {} amplitudes x {} runs = {:.3g} runs: allowed at most {:.3g} "
+                                     "in one sweep",
+                                     frequencies.size(), amplitudes.size(), scene.runs, sweep_runs, kMaxSweepRuns));
 
   // The prediction: the windows of every species at the grid's frequencies (and, for the
   // figure's shading, at log-spaced ones across them).
@@ -566,13 +582,29 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   std::vector<ps::SpeciesSpec> spec;
   for (std::size_t s = 0; s < scene.species_count(); ++s)
     spec.push_back({scene.species_name(s), scene.system.restitution.plate[s]});
-  for (const auto& s : spec) {
-    ps::OrbitParams p = base;
-    p.restitution = s.restitution;
-    doc.validate_with([&] { p.validate(); }, {{"gap.H", "system.H"}, {"gravity", "system.gravity"},
-                                              {"restitution", "species." + s.name + ".restitution"}});
-  }
+  // The prediction's parameters at every grid frequency (the analytic solver has its own
+  // limits, e.g. ε < 1); an error names the list element as written.
+  for (const auto& s : spec)
+    for (std::size_t i = 0; i < given_f.size(); ++i) {
+      ps::OrbitParams p = base;
+      p.restitution = s.restitution;
+      p.frequency = given_f[i];
+      doc.validate_with([&] { p.validate(); }, {{"gap.H", "system.H"}, {"gravity", "system.gravity"},
+                                                {"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
+                                                {"restitution", "species." + s.name + ".restitution"}});
+    }
   const ps::WindowOptions window_options = read_window_options(doc);
+  // The windows are searched in [gamma_low, gamma_high] only: a grid amplitude outside would
+  // be classified against clipped windows. Γ = 0 (no drive, no PS) is exact.
+  for (std::size_t j = 0; j < given_a.size(); ++j) {
+    const double a = given_a[j];
+    if (a != 0.0 && (a < window_options.gamma_low || a > window_options.gamma_high))
+      doc.fail_out_of_range(fmt::format("grid.amplitudes[{}]", j), format_number(a),
+                            fmt::format("0 or within the predicted windows' search range [window.gamma_low, "
+                                        "window.gamma_high] = [{}, {}]",
+                                        format_number(window_options.gamma_low),
+                                        format_number(window_options.gamma_high)));
+  }
   const bool figure = doc.has("observe.figure") && !flags.no_figures;
   std::optional<fs::path> gnuplot;
   if (figure) gnuplot = require_gnuplot(doc, "observe.figure");
@@ -580,11 +612,34 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   if (figure) {
     const auto n = doc.integer("observe.figure.frequencies");
     const double lo = frequencies.front() / 1.25, hi = frequencies.back() * 1.25;
-    for (std::int64_t k = 0; k < n; ++k)
-      map_axis.push_back(std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * double(k) / double(n - 1)));
+    for (std::int64_t k = 0; k < n; ++k) {
+      // Only for the looks: a shading frequency the solver refuses is left out.
+      const double f = std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * double(k) / double(n - 1));
+      bool valid = true;
+      for (const auto& sp : spec) {
+        ps::OrbitParams p = base;
+        p.restitution = sp.restitution;
+        p.frequency = f;
+        try {
+          p.validate();
+        } catch (const std::exception&) {
+          valid = false;
+        }
+      }
+      if (valid) map_axis.push_back(f);
+    }
     std::sort(map_axis.begin(), map_axis.end());
     map_axis.erase(std::unique(map_axis.begin(), map_axis.end()), map_axis.end());
   }
+
+  if (figure) {
+    const double gamma_max = doc.number("observe.figure.gamma_max");
+    if (gamma_max > 0.0 && gamma_max < amplitudes.back())
+      doc.fail_out_of_range("observe.figure.gamma_max", format_number(gamma_max),
+                            fmt::format("0 (automatic) or >= the largest grid amplitude, {}",
+                                        format_number(amplitudes.back())));
+  }
+  for (const auto& note : scene.notes) std::cerr << note << "\n";  // every check has passed
 
   // First (about a second): a bad window search fails before the runs, not after them.
   const auto tp = Clock::now();
@@ -634,15 +689,15 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
       const std::size_t i = next.fetch_add(1);
       if (i >= todo.size()) return;
       try {
-        RunResult r = run_task(scene, todo[i], [&](double dt) {
+        const std::optional<RunResult> r = run_task(scene, todo[i], [&](double dt) {
           const std::lock_guard lock(mutex);
           done += dt;
           progress.update(done);
         }, stop);
-        if (stop.load()) return;
+        if (!r) return;  // abandoned: another run failed
         const std::lock_guard lock(mutex);
-        held.push_back(r);
-        results.emplace(r.key(), r);
+        held.push_back(*r);
+        results.emplace(r->key(), *r);
         if (scene.write_checkpoints) {
           write_checkpoint_file(scene.checkpoint, checkpoint_payload(fingerprint, held));
           ++checkpoints_written;
@@ -657,7 +712,14 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   };
   {
     std::vector<std::jthread> threads;
-    for (std::size_t k = 1; k < jobs; ++k) threads.emplace_back(worker);
+    for (std::size_t k = 1; k < jobs; ++k) {
+      try {
+        threads.emplace_back(worker);
+      } catch (const std::system_error& e) {  // the system refuses more threads: go on with those started
+        std::cerr << fmt::format("note: --jobs: only {} of {} threads could be started ({})\n", k, jobs, e.what());
+        break;
+      }
+    }
     worker();
   }
   progress.finish();
@@ -668,7 +730,10 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
 
   // Outputs, all or nothing.
   Metadata metadata = run_metadata(invocation, scene.file.string());
-  for (const auto& m : scene.metadata) metadata.push_back(m);
+  for (const auto& m : scene.metadata) {
+    metadata.push_back(m);
+    if (m.key == "observe.figure" && flags.no_figures) metadata.back().value = "off (--no-figures)";
+  }
   metadata.push_back({"prediction.level", "unique period-1 (ps::classify)", ""});
   metadata.push_back({"prediction.max_error", fmt::format("{:.3g}", map.max_error), "bead diameters"});
   OutputBatch batch(scene.output_dir);
@@ -683,7 +748,9 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   }
   const auto written = batch.commit();
   std::error_code ec;
-  if (!scene.keep_checkpoint) fs::remove(scene.checkpoint, ec);
+  // Removed only when asked (run.keep_checkpoint = false) and only if it is this sweep's
+  // (with run.checkpoints = false a checkpoint found there is someone else's).
+  if (!scene.keep_checkpoint && scene.write_checkpoints) fs::remove(scene.checkpoint, ec);
   remove_checkpoint_temporaries(scene.checkpoint);
 
   // Summary.
@@ -728,16 +795,16 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
     fmt::print("  where only some species are in PS: {} of {} points segregated (the paper: A can drive B out of its "
                "bifurcation)\n",
                open_segregated, open);
-  std::int64_t events = 0, tc = 0, checks = 0;
+  std::int64_t events = 0, tc = 0, checks = 0;  // of this sweep's runs (the checkpoint may hold others)
   double overlap = 0.0, penetration = 0.0, run_wall = 0.0;
-  for (const auto& [key, r] : results) {
-    (void)key;
-    events += r.events;
-    tc += r.tc_interventions;
-    checks += r.checks_passed;
-    overlap = std::max(overlap, r.max_overlap);
-    penetration = std::max(penetration, r.max_penetration);
-  }
+  for (const auto& pt : points)
+    for (const auto* r : pt.runs) {
+      events += r->events;
+      tc += r->tc_interventions;
+      checks += r->checks_passed;
+      overlap = std::max(overlap, r->max_overlap);
+      penetration = std::max(penetration, r->max_penetration);
+    }
   for (const auto& t : todo) run_wall += results.at(t.key()).wall_seconds;
   if (todo.empty())
     fmt::print("  runs: none simulated, all {} from the checkpoint\n", reused);
@@ -750,8 +817,9 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
              checks, format_number(scene.invariant_tolerance), overlap, penetration, tc);
   fmt::print("  prediction: {} window searches in {:.3g} s, largest boundary error {:.2g} in Γ\n",
              map.points.size() * spec.size(), predict_seconds, map.max_error);
-  if (scene.keep_checkpoint) fmt::print("  checkpoint kept: {} ({} written this process)\n", scene.checkpoint.string(),
-                                        checkpoints_written);
+  if (scene.keep_checkpoint && fs::exists(scene.checkpoint, ec))
+    fmt::print("  checkpoint kept: {} ({} finished runs; --resume reuses them; {} written this process)\n",
+               scene.checkpoint.string(), held.size(), checkpoints_written);
   print_written(written, batch);
 }
 
@@ -767,7 +835,8 @@ void register_phase_diagram(CLI::App& app, const Invocation& invocation) {
   sub->add_option("scene", flags->scene, "scene file (TOML), e.g. data/scenes/fig7.toml; see --scene-keys");
   sub->add_flag("--resume", flags->resume, "reuse the finished runs in the scene's checkpoint (run.checkpoint)");
   flags->keep_opt = sub->add_flag("--keep-checkpoint", flags->keep_checkpoint,
-                                  "run.keep_checkpoint: keep the checkpoint (every finished run) after the sweep");
+                                  "run.keep_checkpoint = true (the default): keep the checkpoint (every finished "
+                                  "run) after the sweep");
   sub->add_option("--jobs", flags->jobs, "threads running points at once (0: one per core; the results are the same)");
   flags->f_opt = sub->add_option("--frequencies", flags->frequencies, "grid.frequencies (comma-separated)")->delimiter(',');
   flags->gamma_opt = sub->add_option("--amplitudes", flags->amplitudes, "grid.amplitudes (comma-separated)")->delimiter(',');

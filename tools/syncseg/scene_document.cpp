@@ -88,10 +88,16 @@ void refuse_underflows(const toml::table& table, std::string_view text, const st
       for (std::size_t i = 0; i < a->size(); ++i) self(*a->get(i), fmt::format("{}[{}]", path, i), self);
     } else if (const auto* f = node.as_floating_point(); f && f->get() == 0.0) {
       const std::string token = token_at(node.source().begin);
-      if (underflows_to_zero(token))
-        throw InputError(fmt::format("{}:{}: key '{}' = {} underflows to 0 in double precision (allowed: 0, or a "
+      if (underflows_to_zero(token)) {
+        // A list element is named as fail_out_of_range names it: "key 'list' element i+1".
+        std::string what = fmt::format("key '{}'", path);
+        if (const std::size_t open = path.rfind('['); !path.empty() && path.back() == ']' && open != std::string::npos)
+          what = fmt::format("key '{}' element {}", path.substr(0, open),
+                             std::stoull(path.substr(open + 1, path.size() - open - 2)) + 1);
+        throw InputError(fmt::format("{}:{}: {} = {} underflows to 0 in double precision (allowed: 0, or a "
                                      "magnitude of at least 4.9e-324)",
-                                     source_name, node.source().begin.line, path, token));
+                                     source_name, node.source().begin.line, what, token));
+      }
     }
   };
   for (auto&& [key, child] : table) check(child, join_path(prefix, key.str()), check);

@@ -131,7 +131,11 @@ TableSpec make_schema(const std::vector<std::string>& species, SceneFlavour flav
                        sweep ? "write the sweep's checkpoint after each finished run (the results are the same either way)"
                              : "write the checkpoints (the run is the same either way)"),
            string_key("checkpoint", "", Range::any(), "checkpoint file; \"\" for <output dir>/checkpoint.bin"),
-           boolean_key("keep_checkpoint", false, "keep the last checkpoint after a successful run (--keep-checkpoint)"),
+           sweep ? boolean_key("keep_checkpoint", true,
+                               "keep the checkpoint (every finished run) after a successful sweep, for a later "
+                               "--resume with more points or runs; false: remove it")
+                 : boolean_key("keep_checkpoint", false,
+                               "keep the last checkpoint after a successful run (--keep-checkpoint)"),
            number_key("invariant_checks", 0.0, Range::at_least(0), "time units",
                       "check overlaps, plate penetrations and missed events every this much time, and at the end; "
                       "0: t_end / 10"),
@@ -210,7 +214,8 @@ TableSpec make_schema(const std::vector<std::string>& species, SceneFlavour flav
   TableSpec verdict = table_spec(
       "verdict",
       "the segregated/mixed verdict of each run, taken at its end: S, the occupancy-weighted mean square of psi = "
-      "(n_A - n_B)/(n_A + n_B) on square tiles, against random relabellings of the species (edmd::SegregationObserver)",
+      "(n_first - n_others)/(n_first + n_others) on square tiles (the first species against the others), against "
+      "random relabellings of the species (edmd::SegregationObserver)",
       end_verdict_keys);
 
   TableSpec root;
@@ -446,7 +451,7 @@ SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour
     if (interval > 0.0 && scene.t_end / interval > kMaxPerRun)
       doc.fail_out_of_range(key, format_number(interval),
                             fmt::format("0 (the default) or >= run.t_end / 1e6 = {:.3g}", scene.t_end / kMaxPerRun));
-  if (scene.keep_checkpoint && !scene.write_checkpoints)
+  if (doc.has("run.keep_checkpoint") && scene.keep_checkpoint && !scene.write_checkpoints)
     doc.fail("run.keep_checkpoint", "key 'run.keep_checkpoint' = true needs run.checkpoints = true: no checkpoint is "
                                     "written to keep");
   scene.invariant_tolerance = doc.number("run.invariant_tolerance");
@@ -528,6 +533,18 @@ SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour
       seg_keys[std::string("observe.segregation.") + leaf] = key(leaf);
     doc.validate_with([&] { o.validate(p.box); }, seg_keys);
     if (n < 2) doc.fail(sweep ? "species" : seg_table, fmt::format("[{}] needs at least two species", seg_table));
+    // A species without beads makes every verdict "mixed" (and, in a sweep, every
+    // prediction that counts it meaningless).
+    std::size_t with_any = 0;
+    for (std::size_t s = 0; s < n; ++s) with_any += p.counts[s] > 0 ? 1 : 0;
+    for (std::size_t s = 0; s < n; ++s)
+      if (p.counts[s] == 0 && (sweep || with_any < 2)) {
+        const std::string where = doc.has("species." + names[s] + ".beads") ? "species." + names[s] + ".beads"
+                                                                              : "system.beads";
+        doc.fail(where, fmt::format("species {} has no beads ({} = {}): [{}] needs beads of {}", names[s], where,
+                                    where == "system.beads" ? std::to_string(p.total()) : "0", seg_table,
+                                    sweep ? "every species" : "at least two species"));
+      }
     if (o.start > scene.t_end)
       doc.fail(key("start"), fmt::format("key '{}' = {} is out of range: allowed <= run.t_end = {}", key("start"),
                                          format_number(o.start), format_number(scene.t_end)));
