@@ -521,3 +521,31 @@ TEST_CASE("bench edmd measures the machine's random-read yardstick when the cube
     CHECK(ns < 1e4);  // a read slower than 10 us would be a broken timer, not a slow memory
   }
 }
+
+// Regression: the last chunk of a run ended at k * (t_end / n), which can come out an ulp
+// short of t_end (t_end = 0.11: 20 * (0.11 / 20) = 0.10999999999999999); the sample due at
+// t_end was then taken there, and segregation.csv said t = 0.10999999999999999.
+TEST_CASE("simulate: a sample due at t_end is taken at t_end, whatever rounding the chunk grid has") {
+  Workspace ws("simulate_end_sample");
+  ws.write("end.toml", R"(name = "end"
+[system]
+beads = 64
+box = 8
+[run]
+t_end = 0.11
+[observe.segregation]
+interval = 0.055
+relabellings = 19
+tile = 2
+figure = false
+[output]
+dir = "results"
+)");
+  const Result r = ws.run("simulate end.toml -q");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto rows = lines_of(read_all(ws.dir() / "results/segregation.csv"));
+  REQUIRE_FALSE(rows.empty());
+  CHECK_THAT(rows.back(), StartsWith("0.11,"));
+  CHECK_THAT(r.out, Contains("segregation at t = 0.11:"));
+}

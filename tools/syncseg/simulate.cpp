@@ -255,9 +255,13 @@ RunTotals run_all(const SimulateScene& scene, SimulateState& state, std::optiona
     bool checked_at_end = false;
     while (true) {
       if (sim.time() >= scene.t_end) break;
-      const double t_checkpoint = double(state.next_checkpoint) * scene.checkpoint_interval;
-      const double t_check = double(state.next_check) * scene.invariant_interval;
-      const double t_tick = double(next_tick) * tick;
+      // A checkpoint, check or tick within a rounding of t_end is at t_end: a sample due at
+      // t_end is then taken at t_end itself, not an ulp before (k * (t_end / n) can come out
+      // short). (No checkpoint is synchronised at t_end either way.)
+      const auto on_grid = [&](double t) { return t >= end_slack ? scene.t_end : t; };
+      const double t_checkpoint = on_grid(double(state.next_checkpoint) * scene.checkpoint_interval);
+      const double t_check = on_grid(double(state.next_check) * scene.invariant_interval);
+      const double t_tick = on_grid(double(next_tick) * tick);
       const double target = std::min({scene.t_end, t_checkpoint, t_check, t_tick});
       if (sim.run_until(target) != edmd::RunStatus::Completed)
         throw RunError(fmt::format("run {} stopped at t = {}: {}", state.run + 1, format_number(sim.time()),
