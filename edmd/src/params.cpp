@@ -37,6 +37,8 @@ void SystemParams::validate() const {
     // layer single (no bead passes over another), which the 2D cell grid relies on.
     if (!(room < 1.0)) throw core::ParameterError("gap.H", room, "(0, 1): a single layer (h < 2 diameters)");
     if (!(box >= kMinBox)) throw core::ParameterError("box", box, kMinBoxReason);
+    if (std::floor(box) * std::floor(box) > kMaxCells)
+      throw core::ParameterError("box", box, "< 16385 (the x-y cell grid of floor(L)^2 cells holds at most 2^28)");
     const double capacity = std::floor(box) * std::floor(box);
     if (double(n) > capacity)
       throw core::ParameterError("beads", double(n), "<= " + std::to_string(std::int64_t(capacity)) +
@@ -44,6 +46,8 @@ void SystemParams::validate() const {
   } else {
     if (gravity != 0.0) throw core::ParameterError("gravity", gravity, "0 in the periodic cube");
     if (!(box >= kMinBox)) throw core::ParameterError("box", box, kMinBoxReason);
+    if (std::pow(std::floor(box), 3) > kMaxCells)
+      throw core::ParameterError("box", box, "< 646 (the cell grid of floor(L)^3 cells holds at most 2^28)");
     const double capacity = std::pow(std::floor(box), 3);
     if (double(n) > capacity)
       throw core::ParameterError("beads", double(n), "<= floor(L)^3 = " + std::to_string(std::int64_t(capacity)));

@@ -27,3 +27,5 @@ syncseg_add_test(edmd_regression_thin_gap_test SOURCES regression_thin_gap_test.
                  LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_regression_small_box_test SOURCES regression_small_box_test.cpp
                  LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_regression_huge_box_test SOURCES regression_huge_box_test.cpp
+                 LIBS syncseg::edmd LABELS edmd)

@@ -55,7 +55,8 @@ TableSpec make_schema(const std::vector<std::string>& species, SceneFlavour flav
                       "total beads, shared among the species by species.<name>.fraction (ignored when every "
                       "species sets beads)"),
           number_key("box", paper.box, Range::at_least(edmd::kMinBox), "bead diameters",
-                     "L: the periodic x-y box is L x L (at most floor(L)^2 beads; at least four cells across)", true),
+                     "L: the periodic x-y box is L x L (at most floor(L)^2 beads; at least four cells across, "
+                     "L < 16385: at most 2^28 cells)", true),
           number_key("H", paper.room, Range::open(0, 1), "bead diameters",
                      "H = h - 1: the travel of a bead centre between the plates, < 1 (a single layer)", true),
           number_key("gravity", paper.gravity, Range::at_least(0), "bead diameters per time unit^2",

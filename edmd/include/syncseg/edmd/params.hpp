@@ -23,6 +23,10 @@ const char* to_string(Geometry g) noexcept;
 /// the periodic image it was not predicted with is missed (beads then overlap).
 inline constexpr double kMinBox = 4.0;
 inline constexpr const char* kMinBoxReason = ">= 4 (four cells across)";
+/// The largest cell grid: floor(L)^2 cells for the bilayer, floor(L)^3 for the cube, of 17
+/// bytes each (four bead slots and a count). 2^28 cells take 4.6 GB; beyond, the grid would
+/// not fit this kind of machine, and at 2^64 its size does not even fit a size_t.
+inline constexpr double kMaxCells = 268435456.0;  // 2^28
 
 struct SystemParams {
   Geometry geometry = Geometry::Bilayer;
