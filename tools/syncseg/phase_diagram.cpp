@@ -9,10 +9,10 @@
 // verdicts drawn over the predicted regions (stars segregated, triangles mixed).
 //
 // The runs are independent: `--jobs` runs them on several threads, and the results do
-// not depend on it (run k of every point uses seed system.seed + k). After each finished
-// run the sweep's checkpoint is rewritten (atomically); it holds the finished runs keyed
-// by (f, Γ, k), so `--resume` after a kill, or after the grid or the run count was
-// changed, runs only what it does not hold.
+// not depend on it (run k of every point uses seed system.seed + k). As runs finish the
+// sweep's checkpoint is rewritten (atomically, at most every 2 s, and at the end); it
+// holds the finished runs keyed by (f, Γ, k), so `--resume` after a kill, or after the
+// grid or the run count was changed, runs only what it does not hold.
 
 #include <algorithm>
 #include <atomic>
@@ -68,6 +68,9 @@ constexpr std::uint32_t kSweepCheckpointFormat = 1;
 constexpr double kEndSnap = 1e-12;
 // Runs in one sweep: more is a typo (points x runs, each a simulation).
 constexpr double kMaxSweepRuns = 1e6;
+// Seconds between checkpoint writes: each holds every finished run, so writing after every
+// run would cost O(runs^2) for a long sweep of short runs.
+constexpr double kCheckpointSeconds = 2.0;
 
 // The paper's Fig. 7 axes, coarsely: f from 20 to 100, Γ from 0.05 to 0.3.
 const std::vector<double> kDefaultFrequencies = {20, 30, 50, 70, 100};
@@ -684,6 +687,16 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   std::atomic<bool> stop{false};
   std::atomic<std::size_t> next{0};
   std::int64_t checkpoints_written = 0;
+  // The checkpoint holds every finished run and is rewritten whole: at most every
+  // kCheckpointSeconds (a kill loses at most the runs of that long), and at the end.
+  Clock::time_point last_write{};
+  bool unwritten = false;
+  auto write_checkpoint = [&] {  // with `mutex` held
+    write_checkpoint_file(scene.checkpoint, checkpoint_payload(fingerprint, held));
+    ++checkpoints_written;
+    last_write = Clock::now();
+    unwritten = false;
+  };
   auto worker = [&] {
     while (!stop.load()) {
       const std::size_t i = next.fetch_add(1);
@@ -698,10 +711,9 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
         const std::lock_guard lock(mutex);
         held.push_back(*r);
         results.emplace(r->key(), *r);
-        if (scene.write_checkpoints) {
-          write_checkpoint_file(scene.checkpoint, checkpoint_payload(fingerprint, held));
-          ++checkpoints_written;
-        }
+        unwritten = true;
+        if (scene.write_checkpoints && Clock::now() - last_write >= std::chrono::duration<double>(kCheckpointSeconds))
+          write_checkpoint();
       } catch (...) {
         const std::lock_guard lock(mutex);
         if (!failure) failure = std::current_exception();
@@ -723,6 +735,13 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
     worker();
   }
   progress.finish();
+  if (unwritten && scene.write_checkpoints) {
+    try {
+      write_checkpoint();  // the runs finished since the last write (also when one failed)
+    } catch (...) {
+      if (!failure) failure = std::current_exception();
+    }
+  }
   if (failure) std::rethrow_exception(failure);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
 
@@ -831,7 +850,7 @@ void register_phase_diagram(CLI::App& app, const Invocation& invocation) {
       "phase-diagram",
       "The paper's Fig. 7 by simulation: the many-bead bilayer at every (f, Gamma) of a grid, each run's "
       "segregated/mixed verdict against random relabellings, set against the predicted PS regions (unique period-1 "
-      "level). Runs in parallel (--jobs); checkpointed after every run (--resume reuses finished runs).");
+      "level). Runs in parallel (--jobs); checkpointed as runs finish (--resume reuses finished runs).");
   sub->add_option("scene", flags->scene, "scene file (TOML), e.g. data/scenes/fig7.toml; see --scene-keys");
   sub->add_flag("--resume", flags->resume, "reuse the finished runs in the scene's checkpoint (run.checkpoint)");
   flags->keep_opt = sub->add_flag("--keep-checkpoint", flags->keep_checkpoint,

@@ -129,7 +129,8 @@ TableSpec make_schema(const std::vector<std::string>& species, SceneFlavour flav
                                   "a checkpoint every this much simulated time; 0: t_end / 20"));
   for (auto& k : std::vector<KeySpec>{
            boolean_key("checkpoints", true,
-                       sweep ? "write the sweep's checkpoint after each finished run (the results are the same either way)"
+                       sweep ? "write the sweep's checkpoint (every finished run; at most every 2 s, and at the end; the results are "
+                             "the same either way)"
                              : "write the checkpoints (the run is the same either way)"),
            string_key("checkpoint", "", Range::any(), "checkpoint file; \"\" for <output dir>/checkpoint.bin"),
            sweep ? boolean_key("keep_checkpoint", true,
