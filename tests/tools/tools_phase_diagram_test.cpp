@@ -224,7 +224,7 @@ TEST_CASE("phase-diagram: --resume reuses the finished runs of a smaller grid an
   REQUIRE(ws.run("phase-diagram tiny.toml -q --no-figures --keep-checkpoint --frequencies 50 --amplitudes 0.1").status == 0);
   const auto other = ws.run("phase-diagram tiny.toml -q --no-figures --resume --t-end 0.2 --frequencies 50 --amplitudes 0.1");
   CHECK(other.status == 2);
-  CHECK_THAT(other.err, Contains("run.t_end = 0.3 there, run.t_end = 0.2 now"));
+  CHECK_THAT(other.err, Contains("run.t_end = 0.3 there, 0.2 now"));  // fingerprint_difference, as simulate says it
 }
 
 TEST_CASE("phase-diagram: a sweep killed with SIGKILL and resumed ends as the uninterrupted sweep", "[tools][cli]") {

@@ -218,39 +218,33 @@ std::string run_fingerprint(const SimulateScene& scene) {
   return out;
 }
 
-std::string checkpoint_payload(const std::string& fingerprint, const std::vector<RunResult>& results) {
+using Results = std::map<std::tuple<double, double, std::uint32_t>, RunResult>;  // by (f, Γ, run)
+
+std::string checkpoint_payload(const std::string& fingerprint, const Results& results) {
   BinaryWriter w;
   w.put(kSweepCheckpointFormat);
   w.put_string(fingerprint);
   w.put(std::uint64_t(results.size()));
-  for (const auto& r : results) put_result(w, r);
+  for (const auto& [key, r] : results) put_result(w, r);
   return w.take();
 }
 
-std::vector<RunResult> restore(const std::string& fingerprint, const std::string& payload, const fs::path& path) {
+Results restore(const std::string& fingerprint, const std::string& payload, const fs::path& path) {
   BinaryReader in(payload);
   try {
     if (in.get<std::uint32_t>() != kSweepCheckpointFormat) throw std::runtime_error("not a phase-diagram checkpoint");
     const std::string saved = in.get_string();
-    if (saved != fingerprint) {
-      // The first line that differs, for the message.
-      std::string what = "they differ";
-      const auto a = split(saved, '\n'), b = split(fingerprint, '\n');
-      for (std::size_t k = 0; k < std::max(a.size(), b.size()); ++k) {
-        const std::string x = k < a.size() ? a[k] : "", y = k < b.size() ? b[k] : "";
-        if (x != y) {
-          what = fmt::format("{} there, {} now", x.empty() ? "nothing" : x, y.empty() ? "nothing" : y);
-          break;
-        }
-      }
+    if (saved != fingerprint)
       throw InputError(fmt::format("{}: the checkpoint was written for other runs ({}); refusing to resume: run "
                                    "without --resume to start afresh",
-                                   path.string(), what));
-    }
+                                   path.string(), fingerprint_difference(saved, fingerprint)));
     const auto n = in.get<std::uint64_t>();
     if (n > (std::uint64_t(1) << 32)) throw std::runtime_error("corrupt run count");
-    std::vector<RunResult> results;
-    for (std::uint64_t k = 0; k < n; ++k) results.push_back(get_result(in));
+    Results results;
+    for (std::uint64_t k = 0; k < n; ++k) {
+      RunResult r = get_result(in);
+      results.emplace(r.key(), r);
+    }
     if (!in.done()) throw std::runtime_error("trailing data");
     return results;
   } catch (const InputError&) {
@@ -410,7 +404,7 @@ const char* expected_text(Expected e) {
 }
 
 std::vector<Point> make_points(const std::vector<double>& frequencies, const std::vector<double>& amplitudes,
-                               int runs, const std::map<std::tuple<double, double, std::uint32_t>, RunResult>& results,
+                               int runs, const Results& results,
                                const ps::WindowMap& map, double gravity) {
   std::vector<Point> points;
   for (const double f : frequencies) {
@@ -651,17 +645,15 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
 
   // The runs: those the checkpoint holds (with --resume), then the rest.
   const std::string fingerprint = run_fingerprint(scene);
-  std::map<std::tuple<double, double, std::uint32_t>, RunResult> results;
-  std::vector<RunResult> held;  // every result the checkpoint will hold (other grids' too)
+  Results results;  // every finished run, this grid's and (from the checkpoint) others'
   if (flags.resume) {
-    held = restore(fingerprint, read_checkpoint_file(scene.checkpoint), scene.checkpoint);
+    results = restore(fingerprint, read_checkpoint_file(scene.checkpoint), scene.checkpoint);
   } else {
     std::error_code ec;
     if (scene.write_checkpoints && fs::exists(scene.checkpoint, ec))
       std::cerr << fmt::format("note: {} exists; starting afresh (it will be replaced; use --resume to reuse its runs)\n",
                                scene.checkpoint.string());
   }
-  for (const auto& r : held) results.emplace(r.key(), r);
   std::vector<Task> todo;
   std::size_t reused = 0;
   for (const double f : frequencies)
@@ -674,12 +666,11 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   const std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t jobs = std::max<std::size_t>(
       1, std::min<std::size_t>(flags.jobs > 0 ? std::size_t(flags.jobs) : hardware, todo.size()));
-  const std::size_t total_runs = frequencies.size() * amplitudes.size() * std::size_t(scene.runs);
   if (reused > 0)
-    std::cerr << fmt::format("resumed: {} of {} runs from {}\n", reused, total_runs, scene.checkpoint.string());
+    std::cerr << fmt::format("resumed: {} of {} runs from {}\n", reused, reused + todo.size(), scene.checkpoint.string());
 
   const auto t0 = Clock::now();
-  std::mutex mutex;  // guards results, held, the progress line, the checkpoint and `failure`
+  std::mutex mutex;  // guards results, the progress line, the checkpoint and `failure`
   Progress progress(fmt::format("phase-diagram {}", scene.name), double(todo.size()) * scene.t_end,
                     "simulated time units", ProgressOptions{.quiet = flags.quiet});
   double done = 0.0;
@@ -692,7 +683,7 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   Clock::time_point last_write{};
   bool unwritten = false;
   auto write_checkpoint = [&] {  // with `mutex` held
-    write_checkpoint_file(scene.checkpoint, checkpoint_payload(fingerprint, held));
+    write_checkpoint_file(scene.checkpoint, checkpoint_payload(fingerprint, results));
     ++checkpoints_written;
     last_write = Clock::now();
     unwritten = false;
@@ -709,7 +700,6 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
         }, stop);
         if (!r) return;  // abandoned: another run failed
         const std::lock_guard lock(mutex);
-        held.push_back(*r);
         results.emplace(r->key(), *r);
         unwritten = true;
         if (scene.write_checkpoints && Clock::now() - last_write >= std::chrono::duration<double>(kCheckpointSeconds))
@@ -838,7 +828,7 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
              map.points.size() * spec.size(), predict_seconds, map.max_error);
   if (scene.keep_checkpoint && fs::exists(scene.checkpoint, ec))
     fmt::print("  checkpoint kept: {} ({} finished runs; --resume reuses them; {} written this process)\n",
-               scene.checkpoint.string(), held.size(), checkpoints_written);
+               scene.checkpoint.string(), results.size(), checkpoints_written);
   print_written(written, batch);
 }
 

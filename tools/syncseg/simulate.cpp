@@ -117,25 +117,6 @@ std::string checkpoint_payload(const SimulateScene& scene, const SimulateState& 
   return w.take();
 }
 
-// The first line where two fingerprints differ, for the refusal message.
-std::string first_difference(const std::string& saved, const std::string& now) {
-  const auto a = split(saved, '\n'), b = split(now, '\n');
-  auto key_of = [](const std::string& line) { return line.substr(0, line.find(" = ")); };
-  for (const auto& line : a) {
-    if (line.empty()) continue;
-    const std::string key = key_of(line);
-    std::string other;
-    for (const auto& l : b)
-      if (key_of(l) == key) other = l;
-    if (other.empty()) return fmt::format("{} there, absent now", line);
-    if (other != line)
-      return fmt::format("{} there, {} now", line, other.substr(key.size() + 3).empty() ? "\"\"" : other.substr(key.size() + 3));
-  }
-  for (const auto& line : b)
-    if (!line.empty() && saved.find(key_of(line) + " = ") == std::string::npos) return fmt::format("{} now, absent there", line);
-  return "they differ";
-}
-
 // Restores `state` from a checkpoint payload; returns the current run's Simulation blob.
 std::string restore(const SimulateScene& scene, SimulateState& state, const std::string& payload,
                     const fs::path& path) {
@@ -145,7 +126,7 @@ std::string restore(const SimulateScene& scene, SimulateState& state, const std:
     if (fingerprint != scene.fingerprint)
       throw InputError(fmt::format("{}: the checkpoint was written for another scene ({}); refusing to resume: run "
                                    "without --resume to start afresh",
-                                   path.string(), first_difference(fingerprint, scene.fingerprint)));
+                                   path.string(), fingerprint_difference(fingerprint, scene.fingerprint)));
     const auto runs = r.get<std::uint32_t>();
     if (runs != std::uint32_t(scene.runs)) throw std::runtime_error("run count differs");
     state.run = r.get<std::uint32_t>();

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "syncseg/errors.hpp"
+#include "syncseg/text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -158,6 +159,24 @@ void remove_checkpoint_temporaries(const std::filesystem::path& path) noexcept {
        it.increment(ec))
     if (it->path().filename().string().rfind(stale_prefix, 0) == 0) stale.push_back(it->path());
   for (const auto& p : stale) std::filesystem::remove(p, ec);
+}
+
+std::string fingerprint_difference(const std::string& saved, const std::string& now) {
+  const auto a = split(saved, '\n'), b = split(now, '\n');
+  auto key_of = [](const std::string& line) { return line.substr(0, line.find(" = ")); };
+  for (const auto& line : a) {
+    if (line.empty()) continue;
+    const std::string key = key_of(line);
+    std::string other;
+    for (const auto& l : b)
+      if (key_of(l) == key) other = l;
+    if (other.empty()) return fmt::format("{} there, absent now", line);
+    if (other != line)
+      return fmt::format("{} there, {} now", line, other.substr(key.size() + 3).empty() ? "\"\"" : other.substr(key.size() + 3));
+  }
+  for (const auto& line : b)
+    if (!line.empty() && saved.find(key_of(line) + " = ") == std::string::npos) return fmt::format("{} now, absent there", line);
+  return "they differ";
 }
 
 }  // namespace syncseg::tools

@@ -68,6 +68,10 @@ std::uint64_t fnv1a(std::string_view bytes) noexcept;
 /// `path`, creating its directory. Throws RunError.
 void write_checkpoint_file(const std::filesystem::path& path, const std::string& payload);
 
+/// Where two fingerprints ("key = value" lines) first differ, for a refusal to resume:
+/// "run.t_end = 1 there, 2 now", "<line> there, absent now" or "<line> now, absent there".
+std::string fingerprint_difference(const std::string& saved, const std::string& now);
+
 /// Remove the temporaries of checkpoints at `path` that a killed process was writing.
 void remove_checkpoint_temporaries(const std::filesystem::path& path) noexcept;
 
