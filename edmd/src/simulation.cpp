@@ -1097,6 +1097,13 @@ void Simulation::rebase() {
   if (epoch_ % kReorderRebases == 0) reorder();
 }
 
+double Simulation::sample_time(double scheduled) const noexcept {
+  const double clock = time();
+  // Twice run_until's end slack: the clock's own rounding plus that of the chunk's end.
+  const double slack = 8.0 * std::numeric_limits<double>::epsilon() * (std::abs(scheduled) + rebase_interval_);
+  return std::abs(clock - scheduled) <= slack ? scheduled : clock;
+}
+
 double Simulation::next_sample_time() const {
   double t = kNever;
   for (const Observer* o : observers_) t = std::min(t, o->next_sample());

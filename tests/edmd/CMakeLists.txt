@@ -29,3 +29,5 @@ syncseg_add_test(edmd_regression_small_box_test SOURCES regression_small_box_tes
                  LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_regression_huge_box_test SOURCES regression_huge_box_test.cpp
                  LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_regression_sample_times_test SOURCES regression_sample_times_test.cpp
+                 LIBS syncseg::edmd LABELS edmd)

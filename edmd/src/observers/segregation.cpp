@@ -121,7 +121,7 @@ void SegregationObserver::on_sample(const Simulation& sim) {
     if (total[k] > 0) field_[k] = (2.0 * first[k] - total[k]) / double(total[k]);
 
   SegregationSample s;
-  s.time = sim.time();
+  s.time = sim.sample_time(next_);
   s.statistic = statistic(first, total);
   // The same positions with labels randomly permuted: the statistic of a mixture.
   std::mt19937_64 rng(options_.seed + 0x9e3779b97f4a7c15ull * samples_.size());

@@ -19,7 +19,7 @@ double SnapshotObserver::next_sample() const {
 
 void SnapshotObserver::on_sample(const Simulation& sim) {
   Frame f;
-  f.time = sim.time();
+  f.time = sim.sample_time(times_[next_]);
   f.beads.reserve(sim.size());
   for (std::uint32_t i = 0; i < sim.size(); ++i) f.beads.push_back(sim.bead(i));
   std::sort(f.beads.begin(), f.beads.end(), [](const auto& a, const auto& b) { return a.id < b.id; });

@@ -160,6 +160,10 @@ class Simulation {
 
   /// Absolute simulation time.
   double time() const noexcept { return double(epoch_) * rebase_interval_ + now_; }
+  /// The time to stamp on a sample scheduled at `scheduled`: that time itself when the clock
+  /// is within a rounding of it (the clock is whole rebase intervals plus an offset, and a
+  /// sample due a rounding after a run_until's end is taken at that end), else the clock.
+  double sample_time(double scheduled) const noexcept;
   std::size_t size() const noexcept { return beads_.size(); }
   const SystemParams& params() const noexcept { return params_; }
   const Counters& counters() const noexcept { return counters_; }
