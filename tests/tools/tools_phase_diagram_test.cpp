@@ -225,6 +225,18 @@ TEST_CASE("phase-diagram: --resume reuses the finished runs of a smaller grid an
   const auto other = ws.run("phase-diagram tiny.toml -q --no-figures --resume --t-end 0.2 --frequencies 50 --amplitudes 0.1");
   CHECK(other.status == 2);
   CHECK_THAT(other.err, Contains("run.t_end = 0.3 there, 0.2 now"));  // fingerprint_difference, as simulate says it
+
+  // Regression: each subcommand refuses the other's checkpoint by name (simulate used to
+  // read a sweep's checkpoint as its own and call it "truncated").
+  ws.write("sim.toml", "[system]\nbeads = 64\nbox = 8\n[run]\nt_end = 0.05\n[output]\ndir = \"results\"\n");
+  const auto simulate_on_sweep = ws.run("simulate sim.toml --resume -q --no-figures");
+  CHECK(simulate_on_sweep.status == 2);
+  CHECK_THAT(simulate_on_sweep.err, Contains("written by `syncseg phase-diagram`, not `syncseg simulate`"));
+  REQUIRE(ws.run("simulate sim.toml --keep-checkpoint -q --no-figures --out single").status == 0);
+  const auto sweep_on_simulate =
+      ws.run("phase-diagram tiny.toml -q --no-figures --resume --out single --frequencies 50 --amplitudes 0.1");
+  CHECK(sweep_on_simulate.status == 2);
+  CHECK_THAT(sweep_on_simulate.err, Contains("written by `syncseg simulate`, not `syncseg phase-diagram`"));
 }
 
 TEST_CASE("phase-diagram: a sweep killed with SIGKILL and resumed ends as the uninterrupted sweep", "[tools][cli]") {

@@ -647,7 +647,7 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   const std::string fingerprint = run_fingerprint(scene);
   Results results;  // every finished run, this grid's and (from the checkpoint) others'
   if (flags.resume) {
-    results = restore(fingerprint, read_checkpoint_file(scene.checkpoint), scene.checkpoint);
+    results = restore(fingerprint, read_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram), scene.checkpoint);
   } else {
     std::error_code ec;
     if (scene.write_checkpoints && fs::exists(scene.checkpoint, ec))
@@ -683,7 +683,7 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   Clock::time_point last_write{};
   bool unwritten = false;
   auto write_checkpoint = [&] {  // with `mutex` held
-    write_checkpoint_file(scene.checkpoint, checkpoint_payload(fingerprint, results));
+    write_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram, checkpoint_payload(fingerprint, results));
     ++checkpoints_written;
     last_write = Clock::now();
     unwritten = false;

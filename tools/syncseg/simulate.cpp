@@ -253,7 +253,7 @@ RunTotals run_all(const SimulateScene& scene, SimulateState& state, std::optiona
           // Synchronised at every checkpoint time, written or not: the trajectory is the same.
           sim.synchronise();
           if (scene.write_checkpoints) {
-            write_checkpoint_file(scene.checkpoint,
+            write_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate,
                                   checkpoint_payload(scene, state, &sim, state.wall_before + elapsed()));
             ++totals.checkpoints_written;
           }
@@ -281,7 +281,7 @@ RunTotals run_all(const SimulateScene& scene, SimulateState& state, std::optiona
     // Between runs: a checkpoint that starts the next run afresh.
     if (state.run + 1 < std::uint32_t(scene.runs) && scene.write_checkpoints) {
       ++state.run;
-      write_checkpoint_file(scene.checkpoint, checkpoint_payload(scene, state, nullptr, state.wall_before + elapsed()));
+      write_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate, checkpoint_payload(scene, state, nullptr, state.wall_before + elapsed()));
       ++totals.checkpoints_written;
       --state.run;
     }
@@ -373,7 +373,7 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
   SimulateState state;
   std::optional<std::string> simulation_blob;
   if (flags.resume) {
-    simulation_blob = restore(scene, state, read_checkpoint_file(scene.checkpoint), scene.checkpoint);
+    simulation_blob = restore(scene, state, read_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate), scene.checkpoint);
   } else {
     state.make_observers(scene);
     std::error_code ec;

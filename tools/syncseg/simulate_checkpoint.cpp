@@ -19,7 +19,7 @@ namespace syncseg::tools {
 namespace {
 
 constexpr char kMagic[16] = {'S', 'Y', 'N', 'C', 'S', 'E', 'G', '-', 'S', 'I', 'M', '-', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kVersion = 2;  // 2: Counters gained held_pair
+constexpr std::uint32_t kVersion = 3;  // 2: Counters gained held_pair; 3: the frame names its kind
 
 void write_all(int fd, const char* data, std::size_t size, const fs::path& path) {
   while (size > 0) {
@@ -30,6 +30,14 @@ void write_all(int fd, const char* data, std::size_t size, const fs::path& path)
     }
     data += n;
     size -= std::size_t(n);
+  }
+}
+
+const char* subcommand_of(std::uint32_t kind) noexcept {
+  switch (kind) {
+    case std::uint32_t(CheckpointKind::Simulate): return "simulate";
+    case std::uint32_t(CheckpointKind::PhaseDiagram): return "phase-diagram";
+    default: return nullptr;
   }
 }
 
@@ -78,7 +86,7 @@ std::uint64_t fnv1a(std::string_view bytes) noexcept {
   return h;
 }
 
-void write_checkpoint_file(const fs::path& path, const std::string& payload) {
+void write_checkpoint_file(const fs::path& path, CheckpointKind kind, const std::string& payload) {
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -88,6 +96,7 @@ void write_checkpoint_file(const fs::path& path, const std::string& payload) {
   BinaryWriter head;
   for (const char c : kMagic) head.put(c);
   head.put(kVersion);
+  head.put(std::uint32_t(kind));
   head.put(std::uint64_t(payload.size()));
   BinaryWriter tail;
   tail.put(fnv1a(payload));
@@ -121,7 +130,7 @@ void write_checkpoint_file(const fs::path& path, const std::string& payload) {
   }
 }
 
-std::string read_checkpoint_file(const fs::path& path) {
+std::string read_checkpoint_file(const fs::path& path, CheckpointKind kind) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError(fmt::format("{}: no checkpoint to resume ({}); run without --resume to start afresh", path.string(),
@@ -129,16 +138,22 @@ std::string read_checkpoint_file(const fs::path& path) {
   std::ostringstream all;
   all << in.rdbuf();
   const std::string bytes = all.str();
-  const std::size_t head = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+  const std::size_t head = sizeof kMagic + 2 * sizeof(std::uint32_t) + sizeof(std::uint64_t);
   auto damaged = [&](const std::string& why) {
     return InputError(fmt::format("{}: not a usable checkpoint ({}); run without --resume to start afresh",
                                   path.string(), why));
   };
   if (bytes.size() < head + sizeof(std::uint64_t) || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
-    throw damaged("not a syncseg simulate checkpoint");
+    throw damaged("not a syncseg checkpoint");
   BinaryReader r(std::string_view(bytes).substr(sizeof kMagic));
   const auto version = r.get<std::uint32_t>();
   if (version != kVersion) throw damaged(fmt::format("format version {}, this program reads {}", version, kVersion));
+  const auto saved_kind = r.get<std::uint32_t>();
+  if (saved_kind != std::uint32_t(kind)) {
+    const char* writer = subcommand_of(saved_kind);
+    throw damaged(writer ? fmt::format("written by `syncseg {}`, not `syncseg {}`", writer, subcommand_of(std::uint32_t(kind)))
+                         : fmt::format("unknown kind {}", saved_kind));
+  }
   const auto size = r.get<std::uint64_t>();
   if (size != bytes.size() - head - sizeof(std::uint64_t)) throw damaged("truncated");
   std::string payload = bytes.substr(head, size);

@@ -64,9 +64,13 @@ class BinaryReader {
 /// 64-bit FNV-1a.
 std::uint64_t fnv1a(std::string_view bytes) noexcept;
 
-/// Frame `payload` (magic, version, length, payload, checksum) and write it atomically to
-/// `path`, creating its directory. Throws RunError.
-void write_checkpoint_file(const std::filesystem::path& path, const std::string& payload);
+/// Which subcommand wrote a checkpoint: the frame says so, and one subcommand refuses
+/// another's checkpoint by name (their payloads differ).
+enum class CheckpointKind : std::uint32_t { Simulate = 1, PhaseDiagram = 2 };
+
+/// Frame `payload` (magic, version, kind, length, payload, checksum) and write it
+/// atomically to `path`, creating its directory. Throws RunError.
+void write_checkpoint_file(const std::filesystem::path& path, CheckpointKind kind, const std::string& payload);
 
 /// Where two fingerprints ("key = value" lines) first differ, for a refusal to resume:
 /// "run.t_end = 1 there, 2 now", "<line> there, absent now" or "<line> now, absent there".
@@ -75,8 +79,8 @@ std::string fingerprint_difference(const std::string& saved, const std::string& 
 /// Remove the temporaries of checkpoints at `path` that a killed process was writing.
 void remove_checkpoint_temporaries(const std::filesystem::path& path) noexcept;
 
-/// The payload of a checkpoint written by write_checkpoint_file. Throws InputError when
-/// the file is missing, not a checkpoint, or damaged.
-std::string read_checkpoint_file(const std::filesystem::path& path);
+/// The payload of a checkpoint of `kind` written by write_checkpoint_file. Throws
+/// InputError when the file is missing, not a checkpoint, another subcommand's, or damaged.
+std::string read_checkpoint_file(const std::filesystem::path& path, CheckpointKind kind);
 
 }  // namespace syncseg::tools
