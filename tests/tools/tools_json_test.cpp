@@ -89,7 +89,10 @@ TEST_CASE("a list-of-numbers key: read, defaulted, set by a flag, and checked el
   CHECK(empty.numbers("axis.values") == std::vector<double>{3.0, 4.0});
 
   CHECK(error_of("[axis]\nvalues = [1, -2]\n") ==
-        "s.toml:2: key 'axis.values' element 2 = -2 is out of range: allowed > 0");
+        "s.toml:2: key 'axis.values' element 2 = -2 is out of range: allowed > 0 (finite)");
+  // An unbounded range says that infinity is excluded too (it used to say only "> 0").
+  CHECK(error_of("[axis]\nvalues = [1, inf]\n") ==
+        "s.toml:2: key 'axis.values' element 2 = inf is out of range: allowed > 0 (finite)");
   CHECK(error_of("[axis]\nvalues = [1, \"x\"]\n") ==
         "s.toml:2: key 'axis.values' element 2 has the wrong type: expected a number, got a string (\"x\")");
   CHECK_THAT(error_of("[axis]\nvalues = 3\n"), StartsWith("s.toml:2: key 'axis.values' has the wrong type: expected "

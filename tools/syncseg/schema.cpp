@@ -96,8 +96,9 @@ std::string Range::describe() const {
   if (lower_ && upper_)
     return fmt::format("{}{}, {}{}", lower_open_ ? "(" : "[", format_number(*lower_), format_number(*upper_),
                        upper_open_ ? ")" : "]");
-  if (lower_) return fmt::format("{} {}", lower_open_ ? ">" : ">=", format_number(*lower_));
-  return "any";
+  // Unbounded above: say that infinity is not allowed either (as core's checks say it).
+  if (lower_) return fmt::format("{} {} (finite)", lower_open_ ? ">" : ">=", format_number(*lower_));
+  return "any finite number";
 }
 
 const KeySpec* TableSpec::key(std::string_view key_name) const noexcept {

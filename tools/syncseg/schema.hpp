@@ -40,7 +40,8 @@ class Range {
   bool contains(double value) const noexcept;
   bool contains(std::string_view value) const;
   const std::vector<std::string>& choices() const noexcept { return choices_; }
-  /// "> 0", ">= 1", "[0, 1]", "[0, 1)", "(0, 1)", "one of \"beads\", \"species\"", "any"
+  /// "> 0 (finite)", ">= 1 (finite)", "[0, 1]", "[0, 1)", "(0, 1)", "one of \"beads\", \"species\"",
+  /// "any finite number"
   std::string describe() const;
 
  private:
