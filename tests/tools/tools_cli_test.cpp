@@ -235,3 +235,24 @@ TEST_CASE("bench core runs in a tiny configuration and writes its CSV") {
   CHECK_THAT(csv, Contains("\ncontact,paper,"));
   CHECK_THAT(csv, Contains("\nengine,paper A (eps = 0.5),"));
 }
+
+// Regression: CLI11 drops the empty items of a comma-separated list and concatenates a
+// repeated list flag, so "--sizes 1e3,,1e4" ran two sizes and "--amplitudes 0.1
+// --amplitudes 0.2" one grid of both, with no word said. Both are refused, naming the flag.
+TEST_CASE("regression: a list flag with an empty item, or given twice, is refused, naming it") {
+  const Workspace ws("listflags");
+  const Result empty = ws.run("bench edmd --sizes 1e3,,1e4 -q");
+  CHECK(empty.status == 2);
+  CHECK(empty.err == "syncseg: --sizes = 1e3,,1e4: item 2 is empty (a comma-separated list of 3 items, none empty)\n");
+  const Result trailing = ws.run("bench edmd --sizes=1e3, -q");
+  CHECK(trailing.status == 2);
+  CHECK_THAT(trailing.err, StartsWith("syncseg: --sizes = 1e3,: item 2 is empty"));
+  const Result twice = ws.run("windows-map --values 20,50 --H 0.5 --values 100 -q");
+  CHECK(twice.status == 2);
+  CHECK(twice.err == "syncseg: --values is given more than once (give one comma-separated list)\n");
+  CHECK_FALSE(fs::exists(ws.dir() / "out"));
+  // One list, and a list whose first item is negative, still parse as before.
+  const Result negative = ws.run("bench edmd --sizes -5,10 -q");
+  CHECK(negative.status == 2);
+  CHECK_THAT(negative.err, Contains("-5"));
+}

@@ -1,6 +1,7 @@
 #include "syncseg/cli.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstdio>
@@ -30,9 +31,12 @@ std::string command_path(const CLI::App& app) {
 }
 
 // What CLI11 lets through or words badly: an empty value ("--gamma ''" or "--gamma=") would
-// convert to 0, and an unknown subcommand is reported as a missing one.
+// convert to 0, an unknown subcommand is reported as a missing one, and a comma-separated
+// list drops its empty items ("--amplitudes 0.1,,0.2" read as two) and concatenates a
+// repeated flag ("--sizes 1e3 --sizes 1e4" read as one list of two).
 void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
   const CLI::App* current = &app;  // the subcommand whose flags follow
+  std::vector<const CLI::Option*> lists_seen;
   for (int k = 1; k < argc; ++k) {
     const std::string arg = argv[k];
     if (arg.empty())
@@ -55,6 +59,19 @@ void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
                                                               : std::string();
     const CLI::Option* option = flag.empty() ? nullptr : current->get_option_no_throw(flag);
     const std::string type = option ? option->get_type_name() : std::string();
+    const bool is_value = eq != std::string::npos || arg[0] != '-' ||
+                          (arg.size() > 1 && (std::isdigit(static_cast<unsigned char>(arg[1])) || arg[1] == '.'));
+    if (option && option->get_delimiter() == ',' && is_value) {
+      if (std::find(lists_seen.begin(), lists_seen.end(), option) != lists_seen.end())
+        throw InputError(fmt::format("{}: {} is given more than once (give one comma-separated list)", app.get_name(),
+                                     flag));
+      lists_seen.push_back(option);
+      const auto items = split(value, ',');
+      for (std::size_t i = 0; i < items.size(); ++i)
+        if (items[i].empty())
+          throw InputError(fmt::format("{}: {} = {}: item {} is empty (a comma-separated list of {} items, none empty)",
+                                       app.get_name(), flag, value, i + 1, items.size()));
+    }
     const bool integer = type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0;
     for (const std::string& piece : split(value, ',')) {  // lists are comma-separated
       if (underflows_to_zero(piece))
