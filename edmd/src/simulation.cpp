@@ -1110,8 +1110,8 @@ double Simulation::next_sample_time() const {
   return t;
 }
 
-RunStatus Simulation::run_until(double until) {
-  while (true) {
+RunStatus Simulation::run_until(double until, std::uint64_t max_events) {
+  for (std::uint64_t processed = 0;; ) {
     const double base = double(epoch_) * rebase_interval_;
     const double t_end = until - base;
     const double t_sample = observers_.empty() ? kNever : next_sample_time() - base;
@@ -1146,6 +1146,8 @@ RunStatus Simulation::run_until(double until) {
         throw std::logic_error("edmd: " + r.report() + " at t = " + std::to_string(time()));
     }
 #endif
+    // Nothing is changed on the way out: a later call goes on as this one would have.
+    if (++processed == max_events) return counters_.contact_failures > 0 ? RunStatus::Failed : RunStatus::Paused;
   }
 }
 

@@ -198,6 +198,41 @@ TEST_CASE("simulation: run_until an earlier time changes nothing", "[simulation]
   CHECK(compare_states(a, b).empty());
 }
 
+TEST_CASE("simulation: run_until with an event budget pauses after it and resumes exactly", "[simulation]") {
+  SystemParams p = small_paper_bilayer(10.0, 60);
+  p.roughness = 0.5;  // the generator's position must survive the pauses too
+  SegregationOptions options;
+  options.tile = 2.5;
+  options.relabellings = 19;
+  options.interval = 0.01;
+  Simulation whole(p), paused(p);
+  SegregationObserver seen_whole(p, options), seen_paused(p, options);
+  whole.add_observer(&seen_whole);
+  paused.add_observer(&seen_paused);
+  REQUIRE(whole.run_until(0.2) == RunStatus::Completed);
+
+  const std::uint64_t budget = 997;  // prime: pauses fall anywhere between samples and rebases
+  std::uint64_t pauses = 0;
+  RunStatus status;
+  while ((status = paused.run_until(0.2, budget)) == RunStatus::Paused) {
+    ++pauses;
+    REQUIRE(std::uint64_t(paused.counters().events()) == pauses * budget);  // exactly the budget each time
+    REQUIRE(paused.time() <= 0.2);
+  }
+  CHECK(status == RunStatus::Completed);
+  CHECK(pauses == std::uint64_t(whole.counters().events()) / budget);
+  CHECK(paused.time() == whole.time());
+  CHECK(compare_states(whole, paused).empty());
+  CHECK(paused.counters().events() == whole.counters().events());
+  REQUIRE(seen_paused.samples().size() == seen_whole.samples().size());
+  for (std::size_t k = 0; k < seen_whole.samples().size(); ++k)
+    CHECK(seen_paused.samples()[k].statistic == seen_whole.samples()[k].statistic);
+  // 0 is no limit.
+  Simulation unlimited(p);
+  CHECK(unlimited.run_until(0.2, 0) == RunStatus::Completed);
+  CHECK(compare_states(whole, unlimited).empty());
+}
+
 TEST_CASE("simulation: same parameters and seed give bit-identical runs, other seeds differ", "[simulation]") {
   SystemParams p = small_paper_bilayer();
   p.roughness = 0.5;  // the kicks draw from the generator too

@@ -300,7 +300,13 @@ std::optional<RunResult> run_task(const SimulateScene& scene, const Task& task,
     const double t_check = on_grid(double(next_check) * scene.invariant_interval);
     const double t_tick = on_grid(double(next_tick) * tick);
     const double target = std::min({scene.t_end, t_check, t_tick});
-    if (sim.run_until(target) != edmd::RunStatus::Completed)
+    edmd::RunStatus status;
+    while ((status = sim.run_until(target, kEventsBetweenProgress)) == edmd::RunStatus::Paused) {
+      if (stop.load(std::memory_order_relaxed)) return std::nullopt;  // abandoned mid-chunk
+      advance(sim.time() - reported);
+      reported = sim.time();
+    }
+    if (status != edmd::RunStatus::Completed)
       throw RunError(fmt::format("{} stopped at t = {}: {}", where(), format_number(sim.time()), sim.report()));
     if (target == t_check) {
       ++next_check;

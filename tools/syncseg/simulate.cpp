@@ -244,7 +244,10 @@ RunTotals run_all(const SimulateScene& scene, SimulateState& state, std::optiona
       const double t_check = on_grid(double(state.next_check) * scene.invariant_interval);
       const double t_tick = on_grid(double(next_tick) * tick);
       const double target = std::min({scene.t_end, t_checkpoint, t_check, t_tick});
-      if (sim.run_until(target) != edmd::RunStatus::Completed)
+      edmd::RunStatus status;
+      while ((status = sim.run_until(target, kEventsBetweenProgress)) == edmd::RunStatus::Paused)
+        progress.update(state.run * periods_per_run + sim.time() / period);
+      if (status != edmd::RunStatus::Completed)
         throw RunError(fmt::format("run {} stopped at t = {}: {}", state.run + 1, format_number(sim.time()),
                                    sim.report()));
       if (target == t_checkpoint) {

@@ -25,6 +25,10 @@
 
 namespace syncseg::tools {
 
+/// Events a run processes between looks at its progress line (and, in a sweep, at whether
+/// to give up): ~1 s at the simulator's rates, however long a chunk of simulated time is.
+inline constexpr std::uint64_t kEventsBetweenProgress = std::uint64_t(1) << 20;
+
 struct FigureRequestOptions {
   bool enabled = true;
   FigureOptions figure;

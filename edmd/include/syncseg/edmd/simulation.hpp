@@ -129,7 +129,10 @@ struct InvariantReport {
   std::string report() const;
 };
 
-enum class RunStatus : std::uint8_t { Completed, Failed };
+/// How run_until ended: at its time (Completed), with contact-solver failures (Failed), or
+/// after its event budget (Paused: at the last event's time; calling again goes on exactly
+/// as if it had not stopped).
+enum class RunStatus : std::uint8_t { Completed, Failed, Paused };
 
 /// A bead of a given initial configuration (time 0): position, velocity, species index.
 struct InitialBead {
@@ -156,7 +159,9 @@ class Simulation {
   void add_observer(Observer* observer);
 
   /// Process events until the absolute time `until`; then all beads are synchronised there.
-  RunStatus run_until(double until);
+  /// At most `max_events` events are processed (then Paused; 0: no limit), so that callers
+  /// can report progress or give up within a chunk whose events are many (an extreme drive).
+  RunStatus run_until(double until, std::uint64_t max_events = std::numeric_limits<std::uint64_t>::max());
 
   /// Absolute simulation time.
   double time() const noexcept { return double(epoch_) * rebase_interval_ + now_; }
