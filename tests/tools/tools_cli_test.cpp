@@ -243,16 +243,25 @@ TEST_CASE("regression: a list flag with an empty item, or given twice, is refuse
   const Workspace ws("listflags");
   const Result empty = ws.run("bench edmd --sizes 1e3,,1e4 -q");
   CHECK(empty.status == 2);
-  CHECK(empty.err == "syncseg: --sizes = 1e3,,1e4: item 2 is empty (a comma-separated list of 3 items, none empty)\n");
+  CHECK(empty.err ==
+        "syncseg: --sizes = 1e3,,1e4: item 2 is empty (allowed: a comma-separated list with no empty item)\n");
   const Result trailing = ws.run("bench edmd --sizes=1e3, -q");
   CHECK(trailing.status == 2);
   CHECK_THAT(trailing.err, StartsWith("syncseg: --sizes = 1e3,: item 2 is empty"));
   const Result twice = ws.run("windows-map --values 20,50 --H 0.5 --values 100 -q");
   CHECK(twice.status == 2);
-  CHECK(twice.err == "syncseg: --values is given more than once (give one comma-separated list)\n");
+  CHECK(twice.err == "syncseg: --values is given more than once (again as 100; allowed: one comma-separated list)\n");
+  // A list takes one token: space-separated items after it are not more of the list (CLI11
+  // would take them, and drop their empty items unseen).
+  const Result spaced = ws.run("windows-map --values 20 50,,60 -q");
+  CHECK(spaced.status == 2);
+  CHECK_THAT(spaced.err, Contains("50,,60"));
   CHECK_FALSE(fs::exists(ws.dir() / "out"));
-  // One list, and a list whose first item is negative, still parse as before.
+  // A list whose first item is negative is still read as the flag's value (and range-checked).
   const Result negative = ws.run("bench edmd --sizes -5,10 -q");
   CHECK(negative.status == 2);
-  CHECK_THAT(negative.err, Contains("-5"));
+  CHECK(negative.err == "--sizes: -5 is out of range: allowed whole numbers in [10, 2e7]\n");
+  const Result negative_empty = ws.run("bench edmd --sizes -5,,10 -q");
+  CHECK(negative_empty.status == 2);
+  CHECK_THAT(negative_empty.err, StartsWith("syncseg: --sizes = -5,,10: item 2 is empty"));
 }

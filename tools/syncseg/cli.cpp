@@ -63,14 +63,14 @@ void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
                           (arg.size() > 1 && (std::isdigit(static_cast<unsigned char>(arg[1])) || arg[1] == '.'));
     if (option && option->get_delimiter() == ',' && is_value) {
       if (std::find(lists_seen.begin(), lists_seen.end(), option) != lists_seen.end())
-        throw InputError(fmt::format("{}: {} is given more than once (give one comma-separated list)", app.get_name(),
-                                     flag));
+        throw InputError(fmt::format("{}: {} is given more than once (again as {}; allowed: one comma-separated list)",
+                                     app.get_name(), flag, value));
       lists_seen.push_back(option);
       const auto items = split(value, ',');
       for (std::size_t i = 0; i < items.size(); ++i)
         if (items[i].empty())
-          throw InputError(fmt::format("{}: {} = {}: item {} is empty (a comma-separated list of {} items, none empty)",
-                                       app.get_name(), flag, value, i + 1, items.size()));
+          throw InputError(fmt::format("{}: {} = {}: item {} is empty (allowed: a comma-separated list with no empty item)",
+                                       app.get_name(), flag, value, i + 1));
     }
     const bool integer = type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0;
     for (const std::string& piece : split(value, ',')) {  // lists are comma-separated
@@ -104,10 +104,19 @@ void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
   }
 }
 
+// A comma-separated list takes its one token: CLI11 would also take the space-separated
+// tokens after it ("--values 20 50,,60"), which check_arguments does not see as the flag's.
+void one_token_per_list(CLI::App& app) {
+  for (CLI::Option* option : app.get_options())
+    if (option->get_delimiter() == ',') option->allow_extra_args(false);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) one_token_per_list(*sub);
+}
+
 }  // namespace
 
 int run_app(CLI::App& app, int argc, const char* const* argv) {
   try {
+    one_token_per_list(app);
     check_arguments(app, argc, argv);
     app.parse(argc, argv);
     return int(ExitCode::Ok);
