@@ -49,3 +49,25 @@ TEST_CASE("regression: samples carry the times they were scheduled for, not the 
   REQUIRE(snapshots.frames().size() == snapshot_times.size());
   for (std::size_t k = 0; k < snapshot_times.size(); ++k) CHECK(snapshots.frames()[k].time == snapshot_times[k]);
 }
+
+// Regression (review of the above): the sample due at the run's end, scheduled at
+// start + k·interval = 7 · 0.1 = 0.7000000000000001 for t_end = 0.7, was taken at the end
+// (a rounding after it) and stamped past it. The options' `end` puts that sample at t_end.
+TEST_CASE("regression: the sample due at the run's end is stamped with the end, not a rounding past it",
+          "[regression]") {
+  const SystemParams params = test::small_paper_bilayer(8.0, 48);
+  SegregationOptions options;
+  options.tile = 2.0;
+  options.relabellings = 19;
+  options.interval = 0.1;
+  REQUIRE(7.0 * options.interval > 0.7);  // the rounding this is about
+  options.end = 0.7;
+  SegregationObserver segregation(params, options);
+  Simulation sim(params);
+  sim.add_observer(&segregation);
+  REQUIRE(sim.run_until(0.7) == RunStatus::Completed);
+  const auto& samples = segregation.samples();
+  REQUIRE(samples.size() == 8);  // t = 0, 0.1, ..., 0.7
+  CHECK(samples.back().time == 0.7);
+  for (std::size_t k = 0; k + 1 < samples.size(); ++k) CHECK(samples[k].time == double(k) * options.interval);
+}

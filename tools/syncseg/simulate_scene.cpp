@@ -512,6 +512,7 @@ SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour
     // The sweep samples once, at t_end (the verdict's time); simulate on its grid of times.
     o.interval = sweep ? scene.t_end : doc.number(key("interval"));
     o.start = sweep ? scene.t_end : doc.number(key("start"));
+    o.end = scene.t_end;
     o.relabellings = int(doc.integer(key("relabellings")));
     o.threshold = doc.number(key("threshold"));
     o.seed = std::uint64_t(doc.integer(key("seed")));

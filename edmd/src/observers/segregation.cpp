@@ -46,7 +46,7 @@ SegregationObserver::SegregationObserver(const SystemParams& params, Segregation
     : params_(params), options_(options) {
   options_.validate(params.box);
   tiles_ = std::max(1, int(std::floor(params.box / options_.tile)));
-  next_ = options_.start;
+  next_ = scheduled(0);
   mob_early_.assign(std::size_t(options_.mobility_bins), 0.0);
   mob_late_ = mob_early_;
   mob_early_n_.assign(std::size_t(options_.mobility_bins), 0);
@@ -151,7 +151,14 @@ void SegregationObserver::on_sample(const Simulation& sim) {
     }
   }
   // From the start time, not by accumulation: no sample is lost to rounding.
-  next_ = options_.start + double(samples_.size()) * options_.interval;
+  next_ = scheduled(samples_.size());
+}
+
+double SegregationObserver::scheduled(std::size_t k) const noexcept {
+  const double t = options_.start + double(k) * options_.interval;
+  if (!std::isfinite(options_.end)) return t;
+  const double slack = 4.0 * std::numeric_limits<double>::epsilon() * std::abs(options_.end);
+  return std::abs(t - options_.end) <= slack ? options_.end : t;
 }
 
 PowerLawFit fit_power_law(const std::vector<std::pair<double, double>>& points) {
@@ -231,7 +238,7 @@ void SegregationObserver::load(std::istream& in) {
   get_vec_sized(in, mob_late_, {bins}, "late mobility sums");
   get_vec_sized(in, mob_early_n_, {bins}, "early mobility counts");
   get_vec_sized(in, mob_late_n_, {bins}, "late mobility counts");
-  if (next_ != options_.start + double(samples_.size()) * options_.interval)
+  if (next_ != scheduled(samples_.size()))
     throw std::runtime_error("checkpoint: segregation samples were taken on another schedule (start, interval)");
 }
 

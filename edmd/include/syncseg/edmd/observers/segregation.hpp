@@ -12,6 +12,7 @@
 // permuted (`relabellings` times): segregated if S exceeds every relabelled value (so
 // p < 1/(M+1)) and S/mean(S_relabelled) > `threshold`.
 
+#include <limits>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -25,6 +26,9 @@ struct SegregationOptions {
   double tile = 3.0;           ///< tile side, bead diameters (>= 1, <= box/2)
   double interval = 1.0;       ///< time between samples
   double start = 0.0;          ///< first sample time
+  /// The run's end, if known: a sample time start + k·interval within a rounding of it is
+  /// taken as `end` itself (7 · 0.1 is 0.7000000000000001, past t_end = 0.7).
+  double end = std::numeric_limits<double>::infinity();
   int relabellings = 199;      ///< M random relabellings for the verdict
   double threshold = 2.0;      ///< S / mean(S_relabelled) above which a state is segregated
   /// Mobility (mean horizontal kinetic energy) against local ψ, in `mobility_bins` bins,
@@ -67,6 +71,8 @@ class SegregationObserver : public Observer {
   SegregationObserver(const SystemParams& params, SegregationOptions options);
 
   double next_sample() const override { return next_; }
+  /// The k-th sample time: start + k·interval, or `end` within a rounding of it.
+  double scheduled(std::size_t k) const noexcept;
   void on_sample(const Simulation& sim) override;
   void save(std::ostream& out) const override;
   void load(std::istream& in) override;
