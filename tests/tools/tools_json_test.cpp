@@ -104,3 +104,13 @@ TEST_CASE("a half-open range excludes its upper end") {
   CHECK(error_of("[axis]\neps = 1\n") == "s.toml:2: key 'axis.eps' = 1 is out of range: allowed [0, 1)");
   CHECK(Range::from_below(0, 1).describe() == "[0, 1)");
 }
+
+TEST_CASE("a range says '(finite)' only where a value can be infinite") {
+  CHECK(Range::greater_than(0.0).describe(ValueKind::Number) == "> 0 (finite)");
+  CHECK(Range::at_least(1.0).describe(ValueKind::NumberList) == ">= 1 (finite)");
+  CHECK(Range::at_least(0.0).describe(ValueKind::Integer) == ">= 0");
+  CHECK(Range::any().describe(ValueKind::Number) == "any finite number");
+  CHECK(Range::any().describe(ValueKind::String) == "any");
+  CHECK(Range::any().describe(ValueKind::Boolean) == "any");
+  CHECK(Range::between(0.0, 1.0).describe(ValueKind::Number) == "[0, 1]");
+}

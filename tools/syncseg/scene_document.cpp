@@ -262,7 +262,8 @@ void SceneDocument::check_value(const toml::node& node, const KeySpec& spec, con
                         node_kind(node), node_text(node)));
   };
   auto out_of_range = [&] {
-    problem(fmt::format("key '{}' = {} is out of range: allowed {}", path, node_text(node), spec.range.describe()));
+    problem(fmt::format("key '{}' = {} is out of range: allowed {}", path, node_text(node),
+                        spec.range.describe(spec.kind)));
   };
   switch (spec.kind) {
     case ValueKind::Number: {
@@ -300,7 +301,7 @@ void SceneDocument::check_value(const toml::node& node, const KeySpec& spec, con
                               node_kind(item), node_text(item)));
         if (!spec.checked_by_core && !spec.range.contains(value))
           problem(fmt::format("key '{}' element {} = {} is out of range: allowed {}", path, i + 1,
-                              node_text(item), spec.range.describe()));
+                              node_text(item), spec.range.describe(spec.kind)));
       }
       break;
     }
@@ -310,7 +311,7 @@ void SceneDocument::check_value(const toml::node& node, const KeySpec& spec, con
       if (!spec.range.contains(s->get())) {
         const std::string guess = closest_match(s->get(), spec.range.choices());
         problem(fmt::format("key '{}' = {} is out of range: allowed {}{}", path, node_text(node),
-                            spec.range.describe(), guess.empty() ? "" : "; did you mean \"" + guess + "\"?"));
+                            spec.range.describe(spec.kind), guess.empty() ? "" : "; did you mean \"" + guess + "\"?"));
       }
       break;
     }

@@ -86,7 +86,7 @@ bool Range::contains(std::string_view value) const {
   return choices_.empty() || std::find(choices_.begin(), choices_.end(), value) != choices_.end();
 }
 
-std::string Range::describe() const {
+std::string Range::describe(ValueKind kind) const {
   if (!choices_.empty()) {
     std::vector<std::string> quoted;
     for (const auto& c : choices_) quoted.push_back("\"" + c + "\"");
@@ -96,9 +96,11 @@ std::string Range::describe() const {
   if (lower_ && upper_)
     return fmt::format("{}{}, {}{}", lower_open_ ? "(" : "[", format_number(*lower_), format_number(*upper_),
                        upper_open_ ? ")" : "]");
-  // Unbounded above: say that infinity is not allowed either (as core's checks say it).
-  if (lower_) return fmt::format("{} {} (finite)", lower_open_ ? ">" : ">=", format_number(*lower_));
-  return "any finite number";
+  // Unbounded above: say that infinity is not allowed either (as core's checks say it), where
+  // a value can be infinite (a number, not an integer).
+  const bool real = kind == ValueKind::Number || kind == ValueKind::NumberList;
+  if (lower_) return fmt::format("{} {}{}", lower_open_ ? ">" : ">=", format_number(*lower_), real ? " (finite)" : "");
+  return real ? "any finite number" : "any";
 }
 
 const KeySpec* TableSpec::key(std::string_view key_name) const noexcept {
@@ -131,7 +133,7 @@ void format_table(const TableSpec& table, const std::string& prefix, std::string
     std::string kind = describe(k.kind);
     kind = k.kind == ValueKind::NumberList ? "list" : kind.substr(kind.find(' ') + 1);
     out += fmt::format("  {:<40} {:<8} default {:<12} allowed {}{}{}  {}\n", path, kind, format_value(k.fallback),
-                       k.range.describe(), k.checked_by_core ? " (core)" : "",
+                       k.range.describe(k.kind), k.checked_by_core ? " (core)" : "",
                        k.unit.empty() ? "" : "  [" + k.unit + "]", k.help);
   }
   for (const auto& t : table.tables)

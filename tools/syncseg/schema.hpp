@@ -41,8 +41,8 @@ class Range {
   bool contains(std::string_view value) const;
   const std::vector<std::string>& choices() const noexcept { return choices_; }
   /// "> 0 (finite)", ">= 1 (finite)", "[0, 1]", "[0, 1)", "(0, 1)", "one of \"beads\", \"species\"",
-  /// "any finite number"
-  std::string describe() const;
+  /// "any finite number"; for integer keys without "(finite)", for strings and booleans "any".
+  std::string describe(ValueKind kind = ValueKind::Number) const;
 
  private:
   std::optional<double> lower_, upper_;
