@@ -1147,7 +1147,7 @@ RunStatus Simulation::run_until(double until, std::uint64_t max_events) {
     }
 #endif
     // Nothing is changed on the way out: a later call goes on as this one would have.
-    if (++processed == max_events) return counters_.contact_failures > 0 ? RunStatus::Failed : RunStatus::Paused;
+    if (++processed == max_events) return RunStatus::Paused;  // Failed is said at the end, as before
   }
 }
 

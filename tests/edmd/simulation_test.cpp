@@ -227,6 +227,22 @@ TEST_CASE("simulation: run_until with an event budget pauses after it and resume
   REQUIRE(seen_paused.samples().size() == seen_whole.samples().size());
   for (std::size_t k = 0; k < seen_whole.samples().size(); ++k)
     CHECK(seen_paused.samples()[k].statistic == seen_whole.samples()[k].statistic);
+  // A budget of 1 pauses after every event, also just before each sample and rebase.
+  Simulation stepped(p);
+  SegregationObserver seen_stepped(p, options);
+  stepped.add_observer(&seen_stepped);
+  std::uint64_t steps = 0;
+  while ((status = stepped.run_until(0.05, 1)) == RunStatus::Paused) ++steps;
+  CHECK(status == RunStatus::Completed);
+  Simulation reference(p);
+  SegregationObserver seen_reference(p, options);
+  reference.add_observer(&seen_reference);
+  REQUIRE(reference.run_until(0.05) == RunStatus::Completed);
+  CHECK(steps == std::uint64_t(reference.counters().events()));
+  CHECK(compare_states(reference, stepped).empty());
+  REQUIRE(seen_stepped.samples().size() == seen_reference.samples().size());
+  for (std::size_t k = 0; k < seen_reference.samples().size(); ++k)
+    CHECK(seen_stepped.samples()[k].time == seen_reference.samples()[k].time);
   // 0 is no limit.
   Simulation unlimited(p);
   CHECK(unlimited.run_until(0.2, 0) == RunStatus::Completed);

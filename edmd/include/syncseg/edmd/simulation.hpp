@@ -129,9 +129,10 @@ struct InvariantReport {
   std::string report() const;
 };
 
-/// How run_until ended: at its time (Completed), with contact-solver failures (Failed), or
-/// after its event budget (Paused: at the last event's time; calling again goes on exactly
-/// as if it had not stopped).
+/// How run_until ended: at its time (Completed), at its time with contact-solver failures
+/// in the run (Failed), or after its event budget, before its time (Paused: the clock at
+/// the last event, beads not synchronised; calling again goes on exactly as if it had not
+/// stopped, and says Failed at the end if failures happened).
 enum class RunStatus : std::uint8_t { Completed, Failed, Paused };
 
 /// A bead of a given initial configuration (time 0): position, velocity, species index.
@@ -158,7 +159,8 @@ class Simulation {
   /// Subscribe an observer (not owned; must outlive the run).
   void add_observer(Observer* observer);
 
-  /// Process events until the absolute time `until`; then all beads are synchronised there.
+  /// Process events until the absolute time `until`; then all beads are synchronised there
+  /// (unless Paused).
   /// At most `max_events` events are processed (then Paused; 0: no limit), so that callers
   /// can report progress or give up within a chunk whose events are many (an extreme drive).
   RunStatus run_until(double until, std::uint64_t max_events = std::numeric_limits<std::uint64_t>::max());
