@@ -237,6 +237,17 @@ TEST_CASE("phase-diagram: --resume reuses the finished runs of a smaller grid an
       ws.run("phase-diagram tiny.toml -q --no-figures --resume --out single --frequencies 50 --amplitudes 0.1");
   CHECK(sweep_on_simulate.status == 2);
   CHECK_THAT(sweep_on_simulate.err, Contains("written by `syncseg simulate`, not `syncseg phase-diagram`"));
+  CHECK_THAT(sweep_on_simulate.err, Contains("give this run another run.checkpoint or --out"));
+  // Nor does either replace the other's checkpoint when starting afresh there.
+  const auto sweep_over_simulate =
+      ws.run("phase-diagram tiny.toml -q --no-figures --out single --frequencies 50 --amplitudes 0.1");
+  CHECK(sweep_over_simulate.status == 2);
+  CHECK(sweep_over_simulate.err == "single/checkpoint.bin: holds a `syncseg simulate` checkpoint; refusing to replace "
+                                   "it: give this run another run.checkpoint or --out, or remove the file\n");
+  CHECK_FALSE(fs::exists(ws.dir() / "single/phase_diagram.csv"));
+  const auto simulate_again = ws.run("simulate sim.toml --keep-checkpoint -q --no-figures --out single");
+  CHECK(simulate_again.status == 0);
+  CHECK_THAT(simulate_again.err, Contains("note: single/checkpoint.bin exists; starting afresh"));
 }
 
 TEST_CASE("phase-diagram: a sweep killed with SIGKILL and resumed ends as the uninterrupted sweep", "[tools][cli]") {

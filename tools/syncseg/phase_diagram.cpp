@@ -655,10 +655,8 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   if (flags.resume) {
     results = restore(fingerprint, read_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram), scene.checkpoint);
   } else {
-    std::error_code ec;
-    if (scene.write_checkpoints && fs::exists(scene.checkpoint, ec))
-      std::cerr << fmt::format("note: {} exists; starting afresh (it will be replaced; use --resume to reuse its runs)\n",
-                               scene.checkpoint.string());
+    if (scene.write_checkpoints)
+      note_checkpoint_replaced(scene.checkpoint, CheckpointKind::PhaseDiagram, "use --resume to reuse its runs");
   }
   std::vector<Task> todo;
   std::size_t reused = 0;

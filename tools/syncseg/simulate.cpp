@@ -379,10 +379,8 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
     simulation_blob = restore(scene, state, read_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate), scene.checkpoint);
   } else {
     state.make_observers(scene);
-    std::error_code ec;
-    if (scene.write_checkpoints && fs::exists(scene.checkpoint, ec))
-      std::cerr << fmt::format("note: {} exists; starting afresh (it will be replaced; use --resume to continue it)\n",
-                               scene.checkpoint.string());
+    if (scene.write_checkpoints)
+      note_checkpoint_replaced(scene.checkpoint, CheckpointKind::Simulate, "use --resume to continue it");
   }
 
   const RunTotals totals = run_all(scene, state, std::move(simulation_blob), flags.quiet);

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -151,8 +152,11 @@ std::string read_checkpoint_file(const fs::path& path, CheckpointKind kind) {
   const auto saved_kind = r.get<std::uint32_t>();
   if (saved_kind != std::uint32_t(kind)) {
     const char* writer = subcommand_of(saved_kind);
-    throw damaged(writer ? fmt::format("written by `syncseg {}`, not `syncseg {}`", writer, subcommand_of(std::uint32_t(kind)))
-                         : fmt::format("unknown kind {}", saved_kind));
+    if (!writer) throw damaged(fmt::format("unknown kind {}", saved_kind));
+    // Starting afresh there would replace the other subcommand's checkpoint: point elsewhere.
+    throw InputError(fmt::format("{}: not a usable checkpoint (written by `syncseg {}`, not `syncseg {}`); give this "
+                                 "run another run.checkpoint or --out",
+                                 path.string(), writer, subcommand_of(std::uint32_t(kind))));
   }
   const auto size = r.get<std::uint64_t>();
   if (size != bytes.size() - head - sizeof(std::uint64_t)) throw damaged("truncated");
@@ -161,6 +165,24 @@ std::string read_checkpoint_file(const fs::path& path, CheckpointKind kind) {
   std::memcpy(&checksum, bytes.data() + head + size, sizeof checksum);
   if (checksum != fnv1a(payload)) throw damaged("checksum mismatch");
   return payload;
+}
+
+void note_checkpoint_replaced(const fs::path& path, CheckpointKind kind, std::string_view resume_hint) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return;
+  std::ifstream in(path, std::ios::binary);
+  char head[sizeof kMagic + 2 * sizeof(std::uint32_t)] = {};
+  in.read(head, sizeof head);
+  std::uint32_t version = 0, saved_kind = 0;
+  std::memcpy(&version, head + sizeof kMagic, sizeof version);
+  std::memcpy(&saved_kind, head + sizeof kMagic + sizeof version, sizeof saved_kind);
+  const bool ours = in.gcount() == std::streamsize(sizeof head) && std::memcmp(head, kMagic, sizeof kMagic) == 0 &&
+                    version == kVersion;
+  if (ours && saved_kind != std::uint32_t(kind) && subcommand_of(saved_kind))
+    throw InputError(fmt::format("{}: holds a `syncseg {}` checkpoint; refusing to replace it: give this run another "
+                                 "run.checkpoint or --out, or remove the file",
+                                 path.string(), subcommand_of(saved_kind)));
+  std::cerr << fmt::format("note: {} exists; starting afresh (it will be replaced; {})\n", path.string(), resume_hint);
 }
 
 void remove_checkpoint_temporaries(const std::filesystem::path& path) noexcept {

@@ -76,6 +76,11 @@ void write_checkpoint_file(const std::filesystem::path& path, CheckpointKind kin
 /// "run.t_end = 1 there, 2 now", "<line> there, absent now" or "<line> now, absent there".
 std::string fingerprint_difference(const std::string& saved, const std::string& now);
 
+/// Before a run that starts afresh and will write checkpoints to `path`: a note on stderr
+/// when a checkpoint is there (it will be replaced; the note ends with `resume_hint`), and
+/// InputError when it is another subcommand's, which is not replaced.
+void note_checkpoint_replaced(const std::filesystem::path& path, CheckpointKind kind, std::string_view resume_hint);
+
 /// Remove the temporaries of checkpoints at `path` that a killed process was writing.
 void remove_checkpoint_temporaries(const std::filesystem::path& path) noexcept;
 
