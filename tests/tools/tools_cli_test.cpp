@@ -256,6 +256,14 @@ TEST_CASE("regression: a list flag with an empty item, or given twice, is refuse
   const Result spaced = ws.run("windows-map --values 20 50,,60 -q");
   CHECK(spaced.status == 2);
   CHECK_THAT(spaced.err, Contains("50,,60"));
+  const Result spaced_numbers = ws.run("windows-map --values 20 50 -q");
+  CHECK(spaced_numbers.status == 2);
+  CHECK(spaced_numbers.err ==
+        "syncseg: --values takes one comma-separated list: 50 follows its value 20 (allowed: --values 20,50)\n");
+  // A scene file after a list is still the scene file.
+  const Result scene_after = ws.run("windows-map --values 20,50 missing.toml -q");
+  CHECK(scene_after.status == 2);
+  CHECK_THAT(scene_after.err, StartsWith("missing.toml: cannot open scene file"));
   CHECK_FALSE(fs::exists(ws.dir() / "out"));
   // A list whose first item is negative is still read as the flag's value (and range-checked).
   const Result negative = ws.run("bench edmd --sizes -5,10 -q");

@@ -30,6 +30,17 @@ std::string command_path(const CLI::App& app) {
   return path;
 }
 
+// Every comma-separated piece of `text` is a number ("50", "1e3,2", "-5").
+bool all_numbers(const std::string& text) {
+  for (const std::string& piece : split(text, ',')) {
+    if (piece.empty()) return false;
+    char* end = nullptr;
+    (void)std::strtod(piece.c_str(), &end);
+    if (end != piece.c_str() + piece.size()) return false;
+  }
+  return true;
+}
+
 // What CLI11 lets through or words badly: an empty value ("--gamma ''" or "--gamma=") would
 // convert to 0, an unknown subcommand is reported as a missing one, and a comma-separated
 // list drops its empty items ("--amplitudes 0.1,,0.2" read as two) and concatenates a
@@ -37,6 +48,8 @@ std::string command_path(const CLI::App& app) {
 void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
   const CLI::App* current = &app;  // the subcommand whose flags follow
   std::vector<const CLI::Option*> lists_seen;
+  int list_value_at = -1;  // the argument that was a list flag's value
+  std::string list_flag, list_value;
   for (int k = 1; k < argc; ++k) {
     const std::string arg = argv[k];
     if (arg.empty())
@@ -61,11 +74,18 @@ void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
     const std::string type = option ? option->get_type_name() : std::string();
     const bool is_value = eq != std::string::npos || arg[0] != '-' ||
                           (arg.size() > 1 && (std::isdigit(static_cast<unsigned char>(arg[1])) || arg[1] == '.'));
+    // "--values 20 50": a list takes one token, and a number after it is not a scene file.
+    if (list_value_at == k - 1 && eq == std::string::npos && is_value && all_numbers(arg))
+      throw InputError(fmt::format("{}: {} takes one comma-separated list: {} follows its value {} (allowed: {} {},{})",
+                                   app.get_name(), list_flag, arg, list_value, list_flag, list_value, arg));
     if (option && option->get_delimiter() == ',' && is_value) {
       if (std::find(lists_seen.begin(), lists_seen.end(), option) != lists_seen.end())
         throw InputError(fmt::format("{}: {} is given more than once (again as {}; allowed: one comma-separated list)",
                                      app.get_name(), flag, value));
       lists_seen.push_back(option);
+      list_value_at = k;
+      list_flag = flag;
+      list_value = value;
       const auto items = split(value, ',');
       for (std::size_t i = 0; i < items.size(); ++i)
         if (items[i].empty())
