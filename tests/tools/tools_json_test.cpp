@@ -102,7 +102,7 @@ TEST_CASE("a list-of-numbers key: read, defaulted, set by a flag, and checked el
 TEST_CASE("a half-open range excludes its upper end") {
   CHECK(error_of("[axis]\neps = 0.999\n").empty());
   CHECK(error_of("[axis]\neps = 1\n") == "s.toml:2: key 'axis.eps' = 1 is out of range: allowed [0, 1)");
-  CHECK(Range::from_below(0, 1).describe() == "[0, 1)");
+  CHECK(Range::from_below(0, 1).describe(ValueKind::Number) == "[0, 1)");
 }
 
 TEST_CASE("a range says '(finite)' only where a value can be infinite") {

@@ -653,7 +653,8 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   const std::string fingerprint = run_fingerprint(scene);
   Results results;  // every finished run, this grid's and (from the checkpoint) others'
   if (flags.resume) {
-    results = restore(fingerprint, read_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram), scene.checkpoint);
+    results =
+        restore(fingerprint, read_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram), scene.checkpoint);
   } else {
     if (scene.write_checkpoints)
       note_checkpoint_replaced(scene.checkpoint, CheckpointKind::PhaseDiagram, "use --resume to reuse its runs");

@@ -42,7 +42,7 @@ class Range {
   const std::vector<std::string>& choices() const noexcept { return choices_; }
   /// "> 0 (finite)", ">= 1 (finite)", "[0, 1]", "[0, 1)", "(0, 1)", "one of \"beads\", \"species\"",
   /// "any finite number"; for integer keys without "(finite)", for strings and booleans "any".
-  std::string describe(ValueKind kind = ValueKind::Number) const;
+  std::string describe(ValueKind kind) const;
 
  private:
   std::optional<double> lower_, upper_;

@@ -284,7 +284,8 @@ RunTotals run_all(const SimulateScene& scene, SimulateState& state, std::optiona
     // Between runs: a checkpoint that starts the next run afresh.
     if (state.run + 1 < std::uint32_t(scene.runs) && scene.write_checkpoints) {
       ++state.run;
-      write_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate, checkpoint_payload(scene, state, nullptr, state.wall_before + elapsed()));
+      write_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate,
+                            checkpoint_payload(scene, state, nullptr, state.wall_before + elapsed()));
       ++totals.checkpoints_written;
       --state.run;
     }
@@ -376,7 +377,8 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
   SimulateState state;
   std::optional<std::string> simulation_blob;
   if (flags.resume) {
-    simulation_blob = restore(scene, state, read_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate), scene.checkpoint);
+    simulation_blob =
+        restore(scene, state, read_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate), scene.checkpoint);
   } else {
     state.make_observers(scene);
     if (scene.write_checkpoints)

@@ -42,6 +42,24 @@ const char* subcommand_of(std::uint32_t kind) noexcept {
   }
 }
 
+// The frame's head: magic, format version, kind (then the payload's length).
+constexpr std::size_t kHeadMagicVersionKind = sizeof kMagic + 2 * sizeof(std::uint32_t);
+
+struct FrameHead {
+  bool magic = false;  ///< the bytes start as a syncseg checkpoint
+  std::uint32_t version = 0, kind = 0;
+};
+
+// What the first kHeadMagicVersionKind bytes of a checkpoint say (magic false if fewer).
+FrameHead read_head(std::string_view bytes) noexcept {
+  FrameHead h;
+  if (bytes.size() < kHeadMagicVersionKind || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return h;
+  h.magic = true;
+  std::memcpy(&h.version, bytes.data() + sizeof kMagic, sizeof h.version);
+  std::memcpy(&h.kind, bytes.data() + sizeof kMagic + sizeof h.version, sizeof h.kind);
+  return h;
+}
+
 }  // namespace
 
 void BinaryWriter::put_beads(const std::vector<edmd::Simulation::BeadView>& beads) {
@@ -139,26 +157,25 @@ std::string read_checkpoint_file(const fs::path& path, CheckpointKind kind) {
   std::ostringstream all;
   all << in.rdbuf();
   const std::string bytes = all.str();
-  const std::size_t head = sizeof kMagic + 2 * sizeof(std::uint32_t) + sizeof(std::uint64_t);
+  const std::size_t head = kHeadMagicVersionKind + sizeof(std::uint64_t);
   auto damaged = [&](const std::string& why) {
     return InputError(fmt::format("{}: not a usable checkpoint ({}); run without --resume to start afresh",
                                   path.string(), why));
   };
-  if (bytes.size() < head + sizeof(std::uint64_t) || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
-    throw damaged("not a syncseg checkpoint");
-  BinaryReader r(std::string_view(bytes).substr(sizeof kMagic));
-  const auto version = r.get<std::uint32_t>();
-  if (version != kVersion) throw damaged(fmt::format("format version {}, this program reads {}", version, kVersion));
-  const auto saved_kind = r.get<std::uint32_t>();
-  if (saved_kind != std::uint32_t(kind)) {
-    const char* writer = subcommand_of(saved_kind);
-    if (!writer) throw damaged(fmt::format("unknown kind {}", saved_kind));
+  const FrameHead frame = read_head(bytes);
+  if (!frame.magic || bytes.size() < head + sizeof(std::uint64_t)) throw damaged("not a syncseg checkpoint");
+  if (frame.version != kVersion)
+    throw damaged(fmt::format("format version {}, this program reads {}", frame.version, kVersion));
+  if (frame.kind != std::uint32_t(kind)) {
+    const char* writer = subcommand_of(frame.kind);
+    if (!writer) throw damaged(fmt::format("unknown kind {}", frame.kind));
     // Starting afresh there would replace the other subcommand's checkpoint: point elsewhere.
     throw InputError(fmt::format("{}: not a usable checkpoint (written by `syncseg {}`, not `syncseg {}`); give this "
                                  "run another run.checkpoint or --out",
                                  path.string(), writer, subcommand_of(std::uint32_t(kind))));
   }
-  const auto size = r.get<std::uint64_t>();
+  std::uint64_t size = 0;
+  std::memcpy(&size, bytes.data() + kHeadMagicVersionKind, sizeof size);
   if (size != bytes.size() - head - sizeof(std::uint64_t)) throw damaged("truncated");
   std::string payload = bytes.substr(head, size);
   std::uint64_t checksum = 0;
@@ -171,17 +188,13 @@ void note_checkpoint_replaced(const fs::path& path, CheckpointKind kind, std::st
   std::error_code ec;
   if (!fs::exists(path, ec)) return;
   std::ifstream in(path, std::ios::binary);
-  char head[sizeof kMagic + 2 * sizeof(std::uint32_t)] = {};
-  in.read(head, sizeof head);
-  std::uint32_t version = 0, saved_kind = 0;
-  std::memcpy(&version, head + sizeof kMagic, sizeof version);
-  std::memcpy(&saved_kind, head + sizeof kMagic + sizeof version, sizeof saved_kind);
-  const bool ours = in.gcount() == std::streamsize(sizeof head) && std::memcmp(head, kMagic, sizeof kMagic) == 0 &&
-                    version == kVersion;
-  if (ours && saved_kind != std::uint32_t(kind) && subcommand_of(saved_kind))
+  char bytes[kHeadMagicVersionKind] = {};
+  in.read(bytes, sizeof bytes);
+  const FrameHead frame = read_head(std::string_view(bytes, std::size_t(in.gcount())));
+  if (frame.magic && frame.version == kVersion && frame.kind != std::uint32_t(kind) && subcommand_of(frame.kind))
     throw InputError(fmt::format("{}: holds a `syncseg {}` checkpoint; refusing to replace it: give this run another "
                                  "run.checkpoint or --out, or remove the file",
-                                 path.string(), subcommand_of(saved_kind)));
+                                 path.string(), subcommand_of(frame.kind)));
   std::cerr << fmt::format("note: {} exists; starting afresh (it will be replaced; {})\n", path.string(), resume_hint);
 }
 

@@ -12,8 +12,8 @@
 // permuted (`relabellings` times): segregated if S exceeds every relabelled value (so
 // p < 1/(M+1)) and S/mean(S_relabelled) > `threshold`.
 
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
