@@ -6,3 +6,4 @@ syncseg_add_test(core_contact_test SOURCES contact_test.cpp LIBS syncseg::core L
 syncseg_add_test(core_bounce_engine_test SOURCES bounce_engine_test.cpp LIBS syncseg::core LABELS core)
 syncseg_add_test(core_chatter_test SOURCES chatter_test.cpp LIBS syncseg::core LABELS core)
 syncseg_add_test(core_fig1_test SOURCES fig1_test.cpp LIBS syncseg::core LABELS core)
+syncseg_add_test(core_random_test SOURCES random_test.cpp LIBS syncseg::core LABELS core)
