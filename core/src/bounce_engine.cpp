@@ -1,17 +1,15 @@
 #include "syncseg/core/bounce_engine.hpp"
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/riding.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 
 namespace syncseg::core {
 namespace {
-
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 // Nudging a lift-off instant until the plate really lets go: steps double from 1e-18
 // periods, so 64 of them reach any offset rounding can cause (the lift-off instant is a

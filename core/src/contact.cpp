@@ -1,19 +1,16 @@
 #include "syncseg/core/contact.hpp"
 
 #include <algorithm>
-#include <boost/math/policies/policy.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <optional>
 #include <sstream>
 
+#include "syncseg/core/constants.hpp"
+
 namespace syncseg::core {
 namespace {
-
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Pieces shorter than this (radians of phase) are merged with the next: the curvature
 // sign can be wrong only on such a sliver, where a gap can move by ~Γω²(1e-12/ω)², far
@@ -36,11 +33,6 @@ constexpr double kUlpFloor = 2.0 * std::numeric_limits<double>::epsilon();
 // Tangent lower bounds this close to zero (relative to H + Γ) are not trusted to prove
 // "no contact": the minimum is then located exactly instead.
 constexpr double kLowerBoundTrust = 64.0 * std::numeric_limits<double>::epsilon();
-
-// No exceptions on the hot path: TOMS748 reports through its iteration count instead.
-using QuietPolicy = boost::math::policies::policy<
-    boost::math::policies::evaluation_error<boost::math::policies::ignore_error>,
-    boost::math::policies::domain_error<boost::math::policies::ignore_error>>;
 
 // sin x - x without cancellation for small |x| (Taylor series to x^15, relative error
 // < 1e-17 for |x| < 0.5).
@@ -381,8 +373,8 @@ Contact ContactSolver::first_contact(const FlightStart& start) const {
     if (!has_inflections) return kInf;
     const double psi = phase0 + omega * s + kMinPiecePhase;
     const double base = kTwoPi * std::floor(psi / kTwoPi);
-    for (const double theta : {base + alpha, base + std::numbers::pi - alpha, base + kTwoPi + alpha,
-                               base + kTwoPi + std::numbers::pi - alpha}) {
+    for (const double theta : {base + alpha, base + kPi - alpha, base + kTwoPi + alpha,
+                               base + kTwoPi + kPi - alpha}) {
       if (theta > psi) {
         const double t = (theta - phase0) / omega;
         if (t > s) return t;

@@ -1,8 +1,9 @@
 #include "syncseg/core/params.hpp"
 
 #include <cmath>
-#include <limits>
 #include <sstream>
+
+#include "syncseg/core/constants.hpp"
 
 namespace syncseg::core {
 namespace {
@@ -64,7 +65,7 @@ void Drive::validate() const {
 
 double BeadPlateParams::gravity_ratio() const noexcept {
   const double a = drive.peak_acceleration();
-  if (a == 0.0) return gravity == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  if (a == 0.0) return gravity == 0.0 ? 0.0 : kInf;
   return gravity / a;
 }
 

@@ -2,17 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <random>
 #include <sstream>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/bounce_engine.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
 
 namespace syncseg::ps {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using core::kTwoPi;
 
 double circular_distance(double a, double b) { return std::abs(std::remainder(a - b, kTwoPi)); }
 

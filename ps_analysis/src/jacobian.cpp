@@ -2,8 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <limits>
 #include <sstream>
+
+#include "syncseg/core/constants.hpp"
 
 namespace syncseg::ps {
 
@@ -91,7 +92,7 @@ Multipliers multipliers(const Eigen::Matrix2d& D) {
     const Eigen::Vector2cd x = right.eigenvectors().col(i).normalized();
     const Eigen::Vector2cd y = left.eigenvectors().col(k).normalized();
     const double overlap = std::abs(y.conjugate().dot(x));
-    const double cond = overlap > 0.0 ? 1.0 / overlap : std::numeric_limits<double>::infinity();
+    const double cond = overlap > 0.0 ? 1.0 / overlap : core::kInf;
     // Assign to the multiplier it belongs to.
     const int slot = std::abs(li - m.lambda[0]) <= std::abs(li - m.lambda[1]) ? 0 : 1;
     m.condition[slot] = cond;
@@ -109,7 +110,7 @@ std::string Multipliers::report() const {
 }
 
 double recovery_time(const Multipliers& m, double period) {
-  if (!(m.max_modulus < 1.0)) return std::numeric_limits<double>::infinity();
+  if (!(m.max_modulus < 1.0)) return core::kInf;
   if (m.max_modulus == 0.0) return 0.0;
   return period / std::log(1.0 / m.max_modulus);
 }

@@ -3,12 +3,13 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <sstream>
+
+#include "syncseg/core/constants.hpp"
 
 namespace syncseg::ps {
 
-double OrbitParams::omega() const noexcept { return 2.0 * std::numbers::pi * frequency; }
+double OrbitParams::omega() const noexcept { return core::kTwoPi * frequency; }
 
 core::BeadPlateParams OrbitParams::at(double gamma) const {
   core::BeadPlateParams p;
@@ -47,7 +48,7 @@ void OrbitParams::validate() const {
       allowed << "0 or >= " << kMinPoleOffset * w2 * room / (1.0 - restitution) << why << " at f = " << frequency;
       throw core::ParameterError("gravity", gravity, allowed.str());
     }
-    allowed << "<= " << std::sqrt((1.0 - restitution) * gravity / (kMinPoleOffset * room)) / (2.0 * std::numbers::pi)
+    allowed << "<= " << std::sqrt((1.0 - restitution) * gravity / (kMinPoleOffset * room)) / core::kTwoPi
             << why << " and g = " << gravity;
     throw core::ParameterError("drive.frequency", frequency, allowed.str());
   }

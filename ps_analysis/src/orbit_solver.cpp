@@ -5,23 +5,23 @@
 
 #include <Eigen/LU>
 #include <algorithm>
-#include <boost/math/policies/policy.hpp>
 #include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
-#include <limits>
 #include <memory>
 #include <nlopt.hpp>
-#include <numbers>
 #include <sstream>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/contact.hpp"
 
 namespace syncseg::ps {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using core::kInf;
+using core::kPi;
+using core::kTwoPi;
+using core::QuietPolicy;
 
 // core's first-contact solver must place each impact where the orbit equations do, to
 // within this many periods: the two agree to ~1e-15 T for a real orbit, and any other
@@ -39,10 +39,6 @@ constexpr double kEndExclusion = 1e-12;
 // bracketed in ln|δ|.
 constexpr int kPoleSamplesPerOctave = 4;
 constexpr int kPoleDeepest = 56;
-
-using QuietPolicy = boost::math::policies::policy<
-    boost::math::policies::evaluation_error<boost::math::policies::ignore_error>,
-    boost::math::policies::domain_error<boost::math::policies::ignore_error>>;
 
 template <class F>
 double bracketed_root(F f, double a, double b, double fa, double fb, double tol) {
@@ -115,7 +111,7 @@ double least_interior_minimum(Bottom bottom, Top top, Rate rate, double bottom_c
     const double alpha = std::asin(ratio);
     const double turns_end = (phase0 + omega * tau) / kTwoPi + 1.0;
     for (double k = 0.0; k <= turns_end; k += 1.0)
-      for (const double theta : {alpha, std::numbers::pi - alpha}) {
+      for (const double theta : {alpha, kPi - alpha}) {
         const double s = (theta + kTwoPi * k - phase0) / omega;
         if (s > 0.0 && s < tau) cuts.push_back(s);
       }
@@ -321,7 +317,7 @@ OrbitSet all_orbits(const OrbitParams& params, double gamma, const OrbitSolverOp
   auto excess = [&](double delta) {
     ++set.family_evaluations;
     const auto p = family.at_offset(delta);
-    return p.regular ? p.gamma - gamma : std::numeric_limits<double>::quiet_NaN();
+    return p.regular ? p.gamma - gamma : core::kNaN;
   };
   const bool pole = params.gravity > 0.0;
   const double zone = kPoleZone * T;
@@ -484,13 +480,13 @@ std::vector<Orbit> global_residual_search(const OrbitParams& params, double gamm
   for (int i = 0; i < side; ++i)
     for (int j = 0; j < side; ++j) {
       nlopt::opt opt(nlopt::LN_BOBYQA, 2);
-      opt.set_lower_bounds({-2.0 * std::numbers::pi, 1e-9});
-      opt.set_upper_bounds({2.0 * std::numbers::pi, 1.0 - 1e-9});
+      opt.set_lower_bounds({-kTwoPi, 1e-9});
+      opt.set_upper_bounds({kTwoPi, 1.0 - 1e-9});
       opt.set_min_objective(trampoline, &ctx);
       opt.set_ftol_abs(1e-30);
       opt.set_xtol_rel(1e-15);
       opt.set_maxeval(2000);
-      std::vector<double> x{-std::numbers::pi + kTwoPi * (i + 0.5) / side, (j + 0.5) / side};
+      std::vector<double> x{-kPi + kTwoPi * (i + 0.5) / side, (j + 0.5) / side};
       double value = kInf;
       try {
         opt.optimize(x, value);

@@ -2,20 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <numbers>
 #include <random>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/bounce_engine.hpp"
 
 namespace syncseg::ps {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using core::kTwoPi;
 
 // The shortest arc holding every phase: 2π minus the largest gap between neighbours.
 double circular_spread(std::vector<double> phases) {
-  if (phases.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (phases.empty()) return core::kNaN;
   std::sort(phases.begin(), phases.end());
   double largest_gap = phases.front() + kTwoPi - phases.back();
   for (std::size_t i = 1; i < phases.size(); ++i) largest_gap = std::max(largest_gap, phases[i] - phases[i - 1]);

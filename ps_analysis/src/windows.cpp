@@ -2,21 +2,19 @@
 
 #include <algorithm>
 #include <array>
-#include <boost/math/policies/policy.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <sstream>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
 
 namespace syncseg::ps {
 namespace {
 
-using QuietPolicy = boost::math::policies::policy<
-    boost::math::policies::evaluation_error<boost::math::policies::ignore_error>,
-    boost::math::policies::domain_error<boost::math::policies::ignore_error>>;
+using core::QuietPolicy;
 
 // The family parameter is searched away from its ends (T1 -> 0 or T: Γ -> infinity).
 constexpr double kParameterEdge = 1e-9;

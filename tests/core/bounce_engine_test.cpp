@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "syncseg/core/bounce_engine.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/impact.hpp"
 
 using namespace syncseg::core;
@@ -19,7 +19,6 @@ using namespace syncseg::core;
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // Rounding allowed on positions and velocities: 256 ulps of the size of the terms that
 // make them up (heights H + Γ, flight displacements, plate speeds Γω, g·T).
 constexpr double kUlps = 256.0;

@@ -5,19 +5,17 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numbers>
 #include <random>
 #include <vector>
 
 #include "syncseg/core/bounce_engine.hpp"
+#include "syncseg/core/constants.hpp"
 
 using namespace syncseg::core;
 
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kPi = std::numbers::pi;
-constexpr double kTwoPi = 2.0 * kPi;
 
 // Lift-off phase tolerance: 1e-12 rad (the brief's), widened by the conditioning of
 // sin φ = r near φ = π/2 (64 ulps of error in sin φ move φ by 64 ulps/cos φ).

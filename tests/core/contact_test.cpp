@@ -7,11 +7,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-#include <numbers>
 #include <random>
 #include <string>
 
 #include "core/exact_gap.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/contact.hpp"
 
 using namespace syncseg::core;
@@ -23,7 +23,6 @@ using syncseg::test::ld;
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kPi = std::numbers::pi;
 
 // Penetration the solver may overlook: 64 ulps of the terms of the gap at the contact
 // time (the solver evaluates the gap in double; its guarantee excludes only contacts

@@ -5,16 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <vector>
 
 #include "syncseg/core/bounce_engine.hpp"
+#include "syncseg/core/constants.hpp"
 
 using namespace syncseg::core;
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kBeads = 20;
 constexpr int kPeriods = 400;          // "within a few hundred periods"
 constexpr double kSyncSpread = 1e-8;   // radians: the brief's synchronization criterion

@@ -4,20 +4,17 @@
 
 #include <cmath>
 #include <functional>
-#include <limits>
 #include <numbers>
 #include <string>
 
 #include "syncseg/core/bounce_engine.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/contact.hpp"
 #include "syncseg/core/params.hpp"
 
 using namespace syncseg::core;
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;

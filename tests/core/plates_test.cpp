@@ -6,13 +6,13 @@
 #include <numbers>
 #include <random>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/plates.hpp"
 
 using namespace syncseg::core;
 
 namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 }  // namespace
 
 TEST_CASE("plates: Instant keeps fraction in [0, 1) and adds periods exactly") {

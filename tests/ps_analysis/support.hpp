@@ -6,15 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <vector>
 
 #include "syncseg/core/bounce_engine.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/ps_analysis/orbit_equations.hpp"
 
 namespace syncseg::ps::test {
 
-inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using core::kTwoPi;
 inline constexpr double kRound = std::numeric_limits<double>::epsilon();
 
 /// |a - b| on the circle, in [0, π].
