@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <sstream>
 
-#include "syncseg/core/constants.hpp"
 #include "syncseg/core/bounce_engine.hpp"
+#include "syncseg/core/constants.hpp"
+#include "syncseg/core/random.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
 
 namespace syncseg::ps {
@@ -82,16 +82,15 @@ BasinResult sample_basin(const OrbitParams& params, const Orbit& primary, double
   result.transient_periods = int(std::min(needed, double(options.max_transient_periods)));
 
   std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> jitter(0.0, 1.0);
   const double primary_phase = std::remainder(primary.phi1, kTwoPi);
 
   for (int i = 0; i < options.velocity_samples; ++i)
     for (int j = 0; j < options.phase_samples; ++j) {
       // The phase the engine will see: the instant's own, not the one asked for (they differ
       // by a rounding, which could put the start a hair below the plate).
-      const core::Instant start = core::Instant::from_phase(kTwoPi * (j + jitter(rng)) / options.phase_samples);
+      const core::Instant start = core::Instant::from_phase(kTwoPi * (j + core::uniform01(rng)) / options.phase_samples);
       const double phase = start.phase();
-      const double v_rel = options.velocity_span * v_scale * (i + jitter(rng)) / options.velocity_samples;
+      const double v_rel = options.velocity_span * v_scale * (i + core::uniform01(rng)) / options.velocity_samples;
       const double u = plates.velocity(phase);
       const double incoming = u - std::max(v_rel, 1e-9 * v_scale);
       const double leaving = (1.0 + params.restitution) * u - params.restitution * incoming;

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
-#include "syncseg/core/constants.hpp"
 #include "syncseg/core/bounce_engine.hpp"
+#include "syncseg/core/constants.hpp"
+#include "syncseg/core/random.hpp"
 
 namespace syncseg::ps {
 namespace {
@@ -42,7 +42,6 @@ PhaseHistogram phase_histogram(const OrbitParams& params, const PhaseHistogramOp
   options.validate();
   PhaseHistogram out;
   std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   const auto bin_of = [&](double phase) {
     const int b = int(phase / kTwoPi * options.phase_bins);
     return std::clamp(b, 0, options.phase_bins - 1);
@@ -57,8 +56,8 @@ PhaseHistogram phase_histogram(const OrbitParams& params, const PhaseHistogramOp
     int riding = 0;
     for (int b = 0; b < options.beads; ++b) {
       // Spread-out start at t = 0 (plates at their mid position): anywhere in the gap.
-      const double z = params.room * unit(rng);
-      const double v = options.velocity_span * v_scale * (2.0 * unit(rng) - 1.0);
+      const double z = params.room * core::uniform01(rng);
+      const double v = options.velocity_span * v_scale * (2.0 * core::uniform01(rng) - 1.0);
       core::BeadState state = engine.flying(z, v);
       const core::RunSummary transient = engine.run(state, options.transient_periods);
       core::RunSummary rec;

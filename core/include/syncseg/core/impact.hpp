@@ -5,7 +5,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross(), used by draw_tangential_kick
-#include <random>
+
+#include "syncseg/core/random.hpp"
 
 namespace syncseg::core {
 
@@ -57,18 +58,17 @@ inline PairVelocities pair_impact_held(const Vec3& v1, const Vec3& v2, const Vec
 }
 
 /// A Gaussian kick to the tangential relative velocity, isotropic in the plane
-/// perpendicular to `normal`, standard deviation `sigma` per tangential component.
-template <class Rng>
+/// perpendicular to `normal`, standard deviation `sigma` per tangential component (the same
+/// kicks from a seed with every standard library: see random.hpp).
+template <Uniform64Engine Rng>
 Vec3 draw_tangential_kick(const Vec3& normal, double sigma, Rng& rng) {
   if (sigma == 0.0) return Vec3::Zero();
-  std::normal_distribution<double> gauss(0.0, sigma);
   // An orthonormal pair (t1, t2) spanning the tangent plane.
   const Vec3 helper = std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
   const Vec3 t1 = normal.cross(helper).normalized();
   const Vec3 t2 = normal.cross(t1);
-  const double a = gauss(rng);
-  const double b = gauss(rng);
-  return a * t1 + b * t2;
+  const auto [a, b] = standard_normal_pair(rng);
+  return (sigma * a) * t1 + (sigma * b) * t2;
 }
 
 }  // namespace syncseg::core

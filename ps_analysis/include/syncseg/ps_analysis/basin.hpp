@@ -36,7 +36,7 @@ struct BasinOptions {
   int record_periods = 16;          ///< periods inspected after the transient
   int max_period = 8;               ///< longest period-n orbit recognised
   double match_tolerance = 1e-6;    ///< relative tolerance on (V, φ) to call two impacts equal
-  std::uint64_t seed = 1;           ///< jitter of the stratified grid
+  std::uint64_t seed = 1;           ///< jitter of the stratified grid (core/random.hpp: the same on any platform)
   void validate() const;
 };
 

@@ -20,7 +20,7 @@ struct PhaseHistogramOptions {
   int record_periods = 50;      ///< recorded
   int phase_bins = 90;          ///< bins over [0, 2π)
   double velocity_span = 2.0;   ///< initial v uniform in ± span·max(Γω, √(gH))
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;       ///< initial (z, v) of the beads (core/random.hpp: the same on any platform)
   void validate() const;
 };
 
