@@ -15,7 +15,6 @@ include(GNUInstallDirs)
 # Dependencies: Debian packages only (see README, set-up).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GSL 2.7 REQUIRED)
-find_package(NLopt 2.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
 # Warnings and sanitizers are attached per target through this interface library,
@@ -37,6 +36,8 @@ if(SYNCSEG_BUILD_TOOLS)
 endif()
 
 if(SYNCSEG_BUILD_TESTS)
+  # Only the tests use NLopt (an independent orbit search to check ps_analysis against).
+  find_package(NLopt 2.7 REQUIRED)
   enable_testing()
   add_subdirectory(tests)
 endif()

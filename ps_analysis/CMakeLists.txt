@@ -16,7 +16,7 @@ target_include_directories(syncseg_ps_analysis PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(syncseg_ps_analysis
   PUBLIC syncseg::core Eigen3::Eigen
-  PRIVATE GSL::gsl NLopt::nlopt $<BUILD_INTERFACE:syncseg_build_flags>)
+  PRIVATE GSL::gsl $<BUILD_INTERFACE:syncseg_build_flags>)
 
 install(TARGETS syncseg_ps_analysis EXPORT syncsegTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

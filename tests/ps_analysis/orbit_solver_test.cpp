@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "ps_analysis/global_residual_search.hpp"
 #include "ps_analysis/support.hpp"
 #include "syncseg/core/contact.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
@@ -99,7 +100,7 @@ TEST_CASE("all_orbits and the NLopt multistart search find the same solutions", 
     for (const double gamma : kGammas) {
       const OrbitParams p = params_of(c);
       const OrbitSet set = all_orbits(p, gamma);
-      const std::vector<Orbit> other = global_residual_search(p, gamma, kStarts);
+      const std::vector<Orbit> other = test::global_residual_search(p, gamma, kStarts);
       INFO("eps " << c.eps << " g " << c.gravity << " f " << c.frequency << " Gamma " << gamma << ":\n"
                   << set.report());
       CHECK(set.orbits.size() == other.size());
@@ -269,7 +270,7 @@ TEST_CASE("all_orbits and global_residual_search reject bad input naming the key
   };
   for (const auto& b : bad) {
     CHECK(key_of([&] { all_orbits(b.p, 0.1); }) == b.key);
-    CHECK(key_of([&] { global_residual_search(b.p, 0.1, 4); }) == b.key);
+    CHECK(key_of([&] { test::global_residual_search(b.p, 0.1, 4); }) == b.key);
   }
   CHECK(key_of([&] { all_orbits(OrbitParams{}, -0.1); }) == "drive.amplitude");
   CHECK(key_of([&] { all_orbits(OrbitParams{}, nan); }) == "drive.amplitude");

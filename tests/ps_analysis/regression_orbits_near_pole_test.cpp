@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "ps_analysis/global_residual_search.hpp"
 #include "syncseg/core/bounce_engine.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
 
@@ -23,7 +24,7 @@ TEST_CASE("regression: all_orbits finds the orbits born next to the pole of Gamm
       p.frequency = f;
       const OrbitSet set = all_orbits(p, gamma);
       // The independent route (NLopt multistart) sees the pair.
-      const auto other = global_residual_search(p, gamma);
+      const auto other = test::global_residual_search(p, gamma);
       INFO("f " << f << " Gamma " << gamma << "\n" << set.report());
       CHECK(other.size() == 2);
       CHECK(set.orbits.size() == other.size());

@@ -78,10 +78,4 @@ OrbitInfo analyse_orbit(const OrbitParams& params, const Orbit& orbit);
 
 OrbitSet all_orbits(const OrbitParams& params, double gamma, const OrbitSolverOptions& options = {});
 
-/// Independent cross-check: NLopt global minimisation of the residual of equations (ii),
-/// (iii) (V from (i)) over (φ1, T1), restarted from a grid of starts; returns the distinct
-/// zeros found (residual below `tolerance`).
-std::vector<Orbit> global_residual_search(const OrbitParams& params, double gamma, int starts = 400,
-                                          double tolerance = 1e-9);
-
 }  // namespace syncseg::ps
