@@ -5,7 +5,34 @@
 #include <numeric>
 #include <string>
 
+#include "syncseg/edmd/serialize.hpp"
+
 namespace syncseg::edmd {
+namespace {
+
+// The fields' bytes as checkpoints have always hashed them: the restitution table as its
+// size, then per species its name, plate ε and row of pair ε; the counts without a size
+// (there is one per species, and validate() says so).
+struct FingerprintEncoder {
+  BinaryWriter& out;
+  void operator()(const char*, const core::RestitutionTable& table) {
+    out.put(std::uint64_t(table.size()));
+    for (std::size_t a = 0; a < table.size(); ++a) {
+      out.put_string(table.species[a]);
+      out.put(table.plate[a]);
+      for (const double e : table.pair[a]) out.put(e);
+    }
+  }
+  void operator()(const char*, const std::vector<std::int64_t>& counts) {
+    for (const std::int64_t c : counts) out.put(c);
+  }
+  template <class T>
+  void operator()(const char*, const T& value) {
+    out.put(value);
+  }
+};
+
+}  // namespace
 
 const char* to_string(Geometry g) noexcept {
   return g == Geometry::Bilayer ? "bilayer" : "periodic cube";
@@ -52,6 +79,19 @@ void SystemParams::validate() const {
     if (double(n) > capacity)
       throw core::ParameterError("beads", double(n), "<= floor(L)^3 = " + std::to_string(std::int64_t(capacity)));
   }
+}
+
+std::uint64_t fingerprint(const SystemParams& p) {
+  BinaryWriter bytes;
+  visit_fields(p, FingerprintEncoder{bytes});
+  return fnv1a(bytes.bytes());
+}
+
+std::string field_names() {
+  std::string names;
+  const SystemParams any;
+  visit_fields(any, [&](const char* name, const auto&) { names += (names.empty() ? "" : ", ") + std::string(name); });
+  return names;
 }
 
 SystemParams paper_bilayer() { return SystemParams{}; }

@@ -12,12 +12,11 @@
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
-#include <type_traits>
 
 #include "syncseg/core/impact.hpp"
 #include "syncseg/core/riding.hpp"
 #include "syncseg/edmd/kernels.hpp"
-#include "observers/serialize.hpp"
+#include "syncseg/edmd/serialize.hpp"
 
 namespace syncseg::edmd {
 namespace {
@@ -65,50 +64,6 @@ constexpr std::uint32_t kCheckpointMagic = 0x53594e43;  // "SYNC"
 constexpr std::uint32_t kCheckpointVersion = 6;  // 2: the parameters' fingerprint; 3: cell slots;
                                                  // 4: riding beads held in pair collisions (new dynamics);
                                                  // 5: held collisions counted; 6: no TC across the gap
-
-// FNV-1a over every parameter's bytes (doubles by bit pattern): a checkpoint remembers the
-// parameters it was written with, so one of another system with the same bead count (a
-// different Γ, ε, box or seed) is refused rather than resumed under the wrong physics.
-class Fingerprint {
- public:
-  template <class T>
-  void add(const T& value) noexcept {
-    static_assert(std::is_trivially_copyable_v<T>);
-    unsigned char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));
-    for (const unsigned char b : bytes) hash_ = (hash_ ^ b) * 0x100000001b3ull;
-  }
-  void add(const std::string& text) noexcept {
-    add(std::uint64_t(text.size()));
-    for (const char c : text) add(c);
-  }
-  std::uint64_t value() const noexcept { return hash_; }
-
- private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ull;
-};
-
-std::uint64_t fingerprint_of(const SystemParams& p) noexcept {
-  Fingerprint f;
-  f.add(p.geometry);
-  f.add(p.drive.amplitude);
-  f.add(p.drive.frequency);
-  f.add(p.room);
-  f.add(p.gravity);
-  f.add(p.box);
-  f.add(std::uint64_t(p.restitution.size()));
-  for (std::size_t a = 0; a < p.restitution.size(); ++a) {
-    f.add(p.restitution.species[a]);
-    f.add(p.restitution.plate[a]);
-    for (const double e : p.restitution.pair[a]) f.add(e);
-  }
-  for (const std::int64_t c : p.counts) f.add(c);
-  f.add(p.tc);
-  f.add(p.roughness);
-  f.add(p.seed);
-  f.add(p.initial_speed);
-  return f.value();
-}
 
 using QuietPolicy = boost::math::policies::policy<
     boost::math::policies::evaluation_error<boost::math::policies::ignore_error>,
@@ -1254,66 +1209,63 @@ std::string Simulation::report() const {
   return out.str();
 }
 
-void Simulation::save(std::ostream& out) const {
-  put(out, kCheckpointMagic);
-  put(out, kCheckpointVersion);
-  put(out, fingerprint_of(params_));
+void Simulation::save(std::ostream& stream) const {
+  BinaryWriter out(stream);
+  out.put(kCheckpointMagic);
+  out.put(kCheckpointVersion);
+  out.put(fingerprint(params_));
   const std::uint64_t n = beads_.size();
-  put(out, n);
-  put(out, epoch_);
-  put(out, now_);
-  put(out, counters_);
-  put_vec(out, beads_);
-  put_vec(out, counter_);
-  put_vec(out, id_);
-  put_vec(out, species_);
-  put_vec(out, motion_);
-  put_vec(out, grid_->coord);
+  out.put(n);
+  out.put(epoch_);
+  out.put(now_);
+  out.put(counters_);
+  out.put_vector(beads_);
+  out.put_vector(counter_);
+  out.put_vector(id_);
+  out.put_vector(species_);
+  out.put_vector(motion_);
+  out.put_vector(grid_->coord);
   // Cell contents in order (their order decides ties between equal predictions).
-  put_vec(out, grid_->slots);
-  put_vec(out, grid_->count);
-  put_vec(out, grid_->spill);
-  put_vec(out, pending_);
-  put_vec(out, last_plate_);
+  out.put_vector(grid_->slots);
+  out.put_vector(grid_->count);
+  out.put_vector(grid_->spill);
+  out.put_vector(pending_);
+  out.put_vector(last_plate_);
   std::ostringstream rng;
   rng << rng_;
-  const std::string s = rng.str();
-  put(out, std::uint64_t(s.size()));
-  out.write(s.data(), std::streamsize(s.size()));
-  if (!out) throw std::runtime_error("checkpoint: write failed");
+  out.put_string(rng.str());
+  if (!stream) throw std::runtime_error("checkpoint: write failed");
 }
 
-void Simulation::load(std::istream& in) {
-  std::uint32_t magic = 0, version = 0;
-  get(in, magic);
-  get(in, version);
+void Simulation::load(std::istream& stream) {
+  BinaryReader in(stream);
+  const auto magic = in.get<std::uint32_t>();
+  const auto version = in.get<std::uint32_t>();
   if (magic != kCheckpointMagic || version != kCheckpointVersion)
     throw std::runtime_error("checkpoint: not a syncseg checkpoint of this version");
-  std::uint64_t written_for = 0;
-  get(in, written_for);
-  std::uint64_t n = 0;
-  get(in, n);
+  const auto written_for = in.get<std::uint64_t>();
+  const auto n = in.get<std::uint64_t>();
   if (n != beads_.size())
     throw std::runtime_error("checkpoint: " + std::to_string(n) + " beads, the scene has " + std::to_string(beads_.size()));
-  if (written_for != fingerprint_of(params_))
-    throw std::runtime_error("checkpoint: written for other parameters (drive, gap, box, restitution, species counts, "
-                             "tc, roughness, seed or initial speed differ from the scene's)");
+  if (written_for != fingerprint(params_))
+    throw std::runtime_error("checkpoint: written for other parameters (one of " + field_names() +
+                             " differs from the scene's)");
   const std::size_t cells = grid_->count.size();
-  get(in, epoch_);
-  get(in, now_);
-  get(in, counters_);
-  get_vec(in, beads_);
-  get_vec(in, counter_);
-  get_vec(in, id_);
-  get_vec(in, species_);
-  get_vec(in, motion_);
+  in.get(epoch_);
+  in.get(now_);
+  in.get(counters_);
+  in.get_vector(beads_);
+  in.get_vector(counter_);
+  in.get_vector(id_);
+  in.get_vector(species_);
+  in.get_vector(motion_);
   riding_ = std::count_if(motion_.begin(), motion_.end(), [](Motion m) { return m != Motion::Flying; });
-  get_vec(in, grid_->coord);
-  get_vec(in, grid_->slots);
-  get_vec(in, grid_->count);
-  get_vec(in, grid_->spill);
-  get_vec(in, pending_);
-  get_vec(in, last_plate_);
+  in.get_vector(grid_->coord);
+  in.get_vector(grid_->slots);
+  in.get_vector(grid_->count);
+  in.get_vector(grid_->spill);
+  in.get_vector(pending_);
+  in.get_vector(last_plate_);
   // Every array must match the scene (or the run would read past their ends).
   const Grid& g = *grid_;
   if (beads_.size() != n || counter_.size() != n || id_.size() != n || species_.size() != n ||
@@ -1345,14 +1297,11 @@ void Simulation::load(std::istream& in) {
   }
   if (std::count(seen.begin(), seen.end(), std::uint8_t(1)) != std::ptrdiff_t(n))
     throw std::runtime_error("checkpoint: corrupt cell lists");
-  std::uint64_t len = 0;
-  get(in, len);
+  const auto len = in.get<std::uint64_t>();
   if (len > 1 << 20) throw std::runtime_error("checkpoint: corrupt generator state");
-  std::string s(len, '\0');
-  in.read(s.data(), std::streamsize(len));
-  std::istringstream rng(s);
+  std::istringstream rng(in.get_bytes(std::size_t(len)));
   rng >> rng_;
-  if (!in || !rng) throw std::runtime_error("checkpoint: truncated");
+  if (!rng) throw std::runtime_error("checkpoint: truncated");
   queue_.reset(n);
   for (std::uint32_t i = 0; i < n; ++i) schedule(i);
 }

@@ -4,6 +4,7 @@
 # "long", so that the sanitizer run (ctest -LE long) leaves them out.
 # (One label per test: syncseg_add_test passes a list of labels on badly.)
 syncseg_add_test(edmd_params_test SOURCES params_test.cpp LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_serialize_test SOURCES serialize_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_kernels_test SOURCES kernels_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_scheduler_test SOURCES scheduler_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_simulation_test SOURCES simulation_test.cpp LIBS syncseg::edmd LABELS edmd)

@@ -1,12 +1,16 @@
-// SystemParams: the paper's defaults, the elastic cube, and validate()'s errors, each of
-// which names the offending key (the name a user would write in a scene file).
+// SystemParams: the paper's defaults, the elastic cube, validate()'s errors, each of which
+// names the offending key (the name a user would write in a scene file), and the listing of
+// its fields (visit_fields) that the checkpoint's fingerprint hashes.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "syncseg/edmd/params.hpp"
 #include "syncseg/edmd/simulation.hpp"
@@ -213,4 +217,93 @@ TEST_CASE("params: box, drive and model parameters", "[params]") {
   c.box = 2.0;
   c.counts = {8};
   require_rejected(c, "box");
+}
+
+namespace {
+
+// The number of fields of an aggregate: the most initialisers T{...} accepts, each of a
+// type that converts to anything. It sees a field the day it is added, which a hand-kept
+// list (or a count written in a test) cannot.
+struct AnyField {
+  template <class T>
+  operator T() const;  // never called: only unevaluated in field_count
+};
+template <class T, class... Fields>
+constexpr std::size_t field_count() {
+  if constexpr (requires { T{Fields{}..., AnyField{}}; }) return field_count<T, Fields..., AnyField>();
+  else return sizeof...(Fields);
+}
+
+// Changes the field visit_fields lists `target`-th (no other); a field of a new type does
+// not compile until it has an overload here.
+struct Perturb {
+  int target;
+  int k = 0;
+  bool hit() { return k++ == target; }
+  void operator()(const char*, Geometry& g) {
+    if (hit()) g = g == Geometry::Bilayer ? Geometry::PeriodicCube : Geometry::Bilayer;
+  }
+  void operator()(const char*, double& v) {
+    if (hit()) v = 2.0 * v + 1.0;
+  }
+  void operator()(const char*, std::uint64_t& v) {
+    if (hit()) ++v;
+  }
+  void operator()(const char*, core::RestitutionTable& t) {
+    if (hit()) t.plate[1] += 0.125;
+  }
+  void operator()(const char*, std::vector<std::int64_t>& counts) {
+    if (hit()) ++counts[1];
+  }
+};
+
+}  // namespace
+
+TEST_CASE("params: visit_fields lists every field of SystemParams once", "[params][fingerprint]") {
+  std::vector<std::string> names;
+  const SystemParams p;
+  visit_fields(p, [&](const char* name, const auto&) { names.emplace_back(name); });
+  std::vector<std::string> top;  // "drive.amplitude" and "drive.frequency" are SystemParams::drive
+  std::size_t drive = 0;
+  for (const std::string& n : names) {
+    const std::string head = n.substr(0, n.find('.'));
+    if (head == "drive") ++drive;
+    if (std::find(top.begin(), top.end(), head) == top.end()) top.push_back(head);
+  }
+  CHECK(top.size() == field_count<SystemParams>());
+  CHECK(drive == field_count<core::Drive>());
+  // The fingerprint encodes the table's fields by hand (species, plate, pair): one more
+  // must be added to fingerprint() in params.cpp, then counted here.
+  CHECK(field_count<core::RestitutionTable>() == 3);
+  CHECK(field_names() == "geometry, drive.amplitude, drive.frequency, room, gravity, box, restitution, counts, tc, "
+                         "roughness, seed, initial_speed");
+}
+
+TEST_CASE("params: the fingerprint changes with every listed field", "[params][fingerprint]") {
+  const SystemParams base;
+  const std::uint64_t unchanged = fingerprint(base);
+  int listed = 0;
+  visit_fields(base, [&](const char*, const auto&) { ++listed; });
+  for (int target = 0; target < listed; ++target) {
+    SystemParams p = base;
+    visit_fields(p, Perturb{target});
+    INFO("field " << target);
+    CHECK(fingerprint(p) != unchanged);
+  }
+  SystemParams renamed = base;
+  renamed.restitution.species[0] += "2";  // "A2"
+  CHECK(fingerprint(renamed) != unchanged);
+  SystemParams other_pair = base;
+  other_pair.restitution.pair[0][1] = other_pair.restitution.pair[1][0] = 0.6;
+  CHECK(fingerprint(other_pair) != unchanged);
+}
+
+TEST_CASE("params: fingerprints are those of the checkpoints already written", "[params][fingerprint]") {
+  // Values of the checkpoints of version 6 (FNV-1a of the fields' bytes): a change here
+  // would refuse every checkpoint written so far.
+  CHECK(fingerprint(paper_bilayer()) == 0x98ca19e05ec73795ull);
+  SystemParams rough = paper_bilayer();
+  rough.roughness = 0.3, rough.seed = 7, rough.box = 30, rough.counts = {300, 400};
+  CHECK(fingerprint(rough) == 0x6aac4b3d09902033ull);
+  CHECK(fingerprint(elastic_cube(2000, 0.3, 3)) == 0x4f880a50876f110cull);
 }

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "serialize.hpp"
+#include "syncseg/edmd/serialize.hpp"
 
 namespace syncseg::edmd {
 
@@ -79,25 +79,27 @@ double CollisionAngleObserver::mean_angle(std::size_t pair) const {
   return n ? angle_sum_[pair] / double(n) : std::numeric_limits<double>::quiet_NaN();
 }
 
-void CollisionAngleObserver::save(std::ostream& out) const {
+void CollisionAngleObserver::save(std::ostream& stream) const {
+  BinaryWriter out(stream);
   for (std::size_t p = 0; p < counts_.size(); ++p) {
-    put_vec(out, counts_[p]);
-    put_vec(out, eff_sum_[p]);
-    put_vec(out, eff_n_[p]);
-    put_vec(out, held_[p]);
+    out.put_vector(counts_[p]);
+    out.put_vector(eff_sum_[p]);
+    out.put_vector(eff_n_[p]);
+    out.put_vector(held_[p]);
   }
-  put_vec(out, angle_sum_);
+  out.put_vector(angle_sum_);
 }
 
-void CollisionAngleObserver::load(std::istream& in) {
+void CollisionAngleObserver::load(std::istream& stream) {
+  BinaryReader in(stream);
   const std::size_t bins = std::size_t(options_.bins), pairs = counts_.size();
   for (std::size_t p = 0; p < pairs; ++p) {
-    get_vec_sized(in, counts_[p], {bins}, "collision-angle histogram");
-    get_vec_sized(in, eff_sum_[p], {bins}, "effective-restitution sums");
-    get_vec_sized(in, eff_n_[p], {bins}, "effective-restitution counts");
-    get_vec_sized(in, held_[p], {bins}, "held-collision histogram");
+    in.get_vector_sized(counts_[p], {bins}, "collision-angle histogram");
+    in.get_vector_sized(eff_sum_[p], {bins}, "effective-restitution sums");
+    in.get_vector_sized(eff_n_[p], {bins}, "effective-restitution counts");
+    in.get_vector_sized(held_[p], {bins}, "held-collision histogram");
   }
-  get_vec_sized(in, angle_sum_, {pairs}, "collision-angle sums");
+  in.get_vector_sized(angle_sum_, {pairs}, "collision-angle sums");
 }
 
 }  // namespace syncseg::edmd

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <numbers>
 
-#include "serialize.hpp"
+#include "syncseg/edmd/serialize.hpp"
 
 namespace syncseg::edmd {
 
@@ -19,14 +19,16 @@ void PlatePhaseObserver::on_plate(const PlateImpact& p) {
   ++counts_[2 * p.species + (p.plate == core::Plate::Top ? 1 : 0)][std::size_t(k)];
 }
 
-void PlatePhaseObserver::save(std::ostream& out) const {
-  for (const auto& c : counts_) put_vec(out, c);
+void PlatePhaseObserver::save(std::ostream& stream) const {
+  BinaryWriter out(stream);
+  for (const auto& c : counts_) out.put_vector(c);
 }
 
-void PlatePhaseObserver::load(std::istream& in) {
+void PlatePhaseObserver::load(std::istream& stream) {
+  BinaryReader in(stream);
   for (auto& c : counts_) {
     const std::size_t bins = c.size();
-    get_vec_sized(in, c, {bins}, "plate-phase histogram");
+    in.get_vector_sized(c, {bins}, "plate-phase histogram");
   }
 }
 

@@ -1,6 +1,6 @@
 #include "syncseg/edmd/observers/segregation.hpp"
 
-#include "serialize.hpp"
+#include "syncseg/edmd/serialize.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -217,27 +217,29 @@ std::vector<double> SegregationObserver::mobility(bool late) const {
   return m;
 }
 
-void SegregationObserver::save(std::ostream& out) const {
-  put(out, next_);
-  put_vec(out, samples_);
-  put_vec(out, field_);
-  put_vec(out, last_relabelled_);
-  put_vec(out, mob_early_);
-  put_vec(out, mob_late_);
-  put_vec(out, mob_early_n_);
-  put_vec(out, mob_late_n_);
+void SegregationObserver::save(std::ostream& stream) const {
+  BinaryWriter out(stream);
+  out.put(next_);
+  out.put_vector(samples_);
+  out.put_vector(field_);
+  out.put_vector(last_relabelled_);
+  out.put_vector(mob_early_);
+  out.put_vector(mob_late_);
+  out.put_vector(mob_early_n_);
+  out.put_vector(mob_late_n_);
 }
 
-void SegregationObserver::load(std::istream& in) {
-  get(in, next_);
-  get_vec(in, samples_);
+void SegregationObserver::load(std::istream& stream) {
+  BinaryReader in(stream);
+  in.get(next_);
+  in.get_vector(samples_);
   const std::size_t tiles = std::size_t(tiles_) * std::size_t(tiles_), bins = std::size_t(options_.mobility_bins);
-  get_vec_sized(in, field_, {tiles, 0}, "order-parameter field");
-  get_vec_sized(in, last_relabelled_, {std::size_t(options_.relabellings), 0}, "relabelled statistics");
-  get_vec_sized(in, mob_early_, {bins}, "early mobility sums");
-  get_vec_sized(in, mob_late_, {bins}, "late mobility sums");
-  get_vec_sized(in, mob_early_n_, {bins}, "early mobility counts");
-  get_vec_sized(in, mob_late_n_, {bins}, "late mobility counts");
+  in.get_vector_sized(field_, {tiles, 0}, "order-parameter field");
+  in.get_vector_sized(last_relabelled_, {std::size_t(options_.relabellings), 0}, "relabelled statistics");
+  in.get_vector_sized(mob_early_, {bins}, "early mobility sums");
+  in.get_vector_sized(mob_late_, {bins}, "late mobility sums");
+  in.get_vector_sized(mob_early_n_, {bins}, "early mobility counts");
+  in.get_vector_sized(mob_late_n_, {bins}, "late mobility counts");
   if (next_ != scheduled(samples_.size()))
     throw std::runtime_error("checkpoint: segregation samples were taken on another schedule (start, interval)");
 }

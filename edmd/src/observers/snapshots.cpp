@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "serialize.hpp"
+#include "syncseg/edmd/serialize.hpp"
 
 namespace syncseg::edmd {
 
@@ -27,25 +27,27 @@ void SnapshotObserver::on_sample(const Simulation& sim) {
   ++next_;
 }
 
-void SnapshotObserver::save(std::ostream& out) const {
-  put(out, std::uint64_t(next_));
-  put(out, std::uint64_t(frames_.size()));
+void SnapshotObserver::save(std::ostream& stream) const {
+  BinaryWriter out(stream);
+  out.put(std::uint64_t(next_));
+  out.put(std::uint64_t(frames_.size()));
   for (const auto& f : frames_) {
-    put(out, f.time);
-    put_vec(out, f.beads);
+    out.put(f.time);
+    out.put_vector(f.beads);
   }
 }
 
-void SnapshotObserver::load(std::istream& in) {
+void SnapshotObserver::load(std::istream& stream) {
+  BinaryReader in(stream);
   std::uint64_t next = 0, n = 0;
-  get(in, next);
-  get(in, n);
+  in.get(next);
+  in.get(n);
   if (n > times_.size() || next > times_.size()) throw std::runtime_error("checkpoint: snapshot frames do not match the scene");
   next_ = std::size_t(next);
   frames_.resize(std::size_t(n));
   for (auto& f : frames_) {
-    get(in, f.time);
-    get_vec(in, f.beads);
+    in.get(f.time);
+    in.get_vector(f.beads);
   }
 }
 

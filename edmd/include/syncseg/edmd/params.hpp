@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "syncseg/core/params.hpp"
@@ -51,6 +52,37 @@ struct SystemParams {
   double period() const noexcept { return drive.period(); }
   void validate() const;
 };
+
+/// Every field of SystemParams, listed once with its name: `visit(name, field)` for each,
+/// in a fixed order (the fingerprint's, so not to be reordered). Params is SystemParams,
+/// const or not. Drive's fields are listed one by one; the restitution table and the
+/// counts are one field each. A field added to SystemParams or core::Drive must be added
+/// here: tests/edmd/params_test.cpp counts their fields and fails until it is.
+template <class Params, class Visitor>
+  requires std::is_same_v<std::remove_const_t<Params>, SystemParams>
+void visit_fields(Params& p, Visitor&& visit) {
+  visit("geometry", p.geometry);
+  visit("drive.amplitude", p.drive.amplitude);
+  visit("drive.frequency", p.drive.frequency);
+  visit("room", p.room);
+  visit("gravity", p.gravity);
+  visit("box", p.box);
+  visit("restitution", p.restitution);
+  visit("counts", p.counts);
+  visit("tc", p.tc);
+  visit("roughness", p.roughness);
+  visit("seed", p.seed);
+  visit("initial_speed", p.initial_speed);
+}
+
+/// 64-bit FNV-1a of every field visit_fields lists (values by their bytes, names by their
+/// size and characters): a checkpoint keeps it, so that one written for other parameters
+/// (another Γ, ε, box or seed with the same bead count) is refused rather than resumed
+/// under the wrong physics. Stable across versions: checkpoints already written keep loading.
+std::uint64_t fingerprint(const SystemParams& p);
+
+/// The names visit_fields lists, comma-separated: what a refused fingerprint may differ in.
+std::string field_names();
 
 /// The paper's bilayer: 3136 beads, half A (ε 0.5), half B (ε 0.8), L = 60, h = 1.5,
 /// Γ = 0.1, f = 50, ε_AA = 0.5, ε_BB = 0.8, ε_AB = 0.7.
