@@ -150,6 +150,16 @@ RunStatus BounceEngine::step(BeadState& state, const Instant& until, BounceObser
   auto emit = [&](const BounceEvent& ev) {
     if (observer) observer->on_event(ev);
   };
+  // Accumulation and lift-off: the bead moves with the plate, so its velocity is the plate's.
+  auto emit_riding_event = [&](EventKind kind) {
+    BounceEvent ev;
+    ev.kind = kind;
+    ev.plate = state.plate;
+    ev.time = state.time;
+    ev.z = state.z;
+    ev.v_before = ev.v_after = ev.plate_velocity = state.v;
+    emit(ev);
+  };
 
   switch (state.motion) {
     case Motion::Flying: {
@@ -176,14 +186,8 @@ RunStatus BounceEngine::step(BeadState& state, const Instant& until, BounceObser
       }
       move_to(state.accumulation);
       state.motion = Motion::Riding;
-      BounceEvent ev;
-      ev.kind = EventKind::Accumulation;
-      ev.plate = state.plate;
-      ev.time = state.time;
-      ev.z = state.z;
-      ev.v_before = ev.v_after = ev.plate_velocity = state.v;
       ++summary.accumulations;
-      emit(ev);
+      emit_riding_event(EventKind::Accumulation);
       return RunStatus::Completed;
     }
     case Motion::Riding: {
@@ -198,14 +202,8 @@ RunStatus BounceEngine::step(BeadState& state, const Instant& until, BounceObser
       }
       move_to(lift);
       state.motion = Motion::Flying;
-      BounceEvent ev;
-      ev.kind = EventKind::LiftOff;
-      ev.plate = state.plate;
-      ev.time = state.time;
-      ev.z = state.z;
-      ev.v_before = ev.v_after = ev.plate_velocity = state.v;
       ++summary.liftoffs;
-      emit(ev);
+      emit_riding_event(EventKind::LiftOff);
       return RunStatus::Completed;
     }
   }
