@@ -1,5 +1,6 @@
 # edmd: the event-driven simulator of the bilayer (and of hard spheres in a periodic cube).
 add_library(syncseg_edmd
+  src/cells.cpp
   src/params.cpp
   src/scheduler.cpp
   src/simulation.cpp

@@ -71,108 +71,6 @@ using QuietPolicy = boost::math::policies::policy<
 
 }  // namespace
 
-// The x-y (bilayer) or x-y-z (cube) cell grid. Each cell holds its beads in kSlots fixed
-// slots (16 bytes) and a count: a scan copies the slots of every cell it needs without
-// branching on how many beads each holds (cells of the cube hold 0.5 on average, so
-// linked lists mispredict at almost every cell). Beads beyond a cell's slots (rare: a
-// cube cell of side ~1 holds at most 8 hard spheres, and 5 or more with probability
-// ~1e-4) wait in `spill`, and the cell's count carries a flag so that scans read them too.
-struct Simulation::Grid {
-  static constexpr int kSlots = 4;
-  static constexpr std::uint8_t kSpilled = 0x80;  // flag in count: the cell has beads in spill
-  static constexpr std::size_t kMaxSpillFast = 64;  // beyond this, scans take the general path
-  struct Spilled {
-    std::int32_t cell;
-    std::uint32_t bead;
-  };
-  int dims = 2;
-  int n = 3;           // cells per axis
-  double size = 1.0;   // cell side
-  std::vector<std::uint32_t> slots;  // kSlots per cell; the first in_slots(c) are cell c's beads
-  std::vector<std::uint8_t> count;   // beads in the slots, | kSpilled if more wait in spill
-  std::vector<Spilled> spill;        // beads of full cells
-  std::vector<std::int32_t> coord;   // 3 per bead
-
-  int index(int cx, int cy, int cz) const noexcept { return (cz * n + cy) * n + cx; }
-  std::size_t cell_count() const noexcept { return std::size_t(n) * n * (dims == 3 ? n : 1); }
-  int cell_of(std::uint32_t i) const noexcept {
-    return index(coord[3 * i], coord[3 * i + 1], dims == 3 ? coord[3 * i + 2] : 0);
-  }
-  int in_slots(std::size_t c) const noexcept { return count[c] & ~kSpilled; }
-  void clear() {
-    std::fill(count.begin(), count.end(), std::uint8_t(0));
-    spill.clear();
-  }
-  /// False when the bead had to wait in spill.
-  bool insert(std::uint32_t i) {
-    const std::size_t c = std::size_t(cell_of(i));
-    const int m = in_slots(c);
-    if (m < kSlots) {
-      slots[c * kSlots + std::size_t(m)] = i;
-      ++count[c];
-      return true;
-    }
-    spill.push_back({std::int32_t(c), i});
-    count[c] |= kSpilled;
-    return false;
-  }
-  void remove(std::uint32_t i) {
-    const std::size_t c = std::size_t(cell_of(i));
-    std::uint32_t* s = &slots[c * kSlots];
-    const int m = in_slots(c);
-    bool found = false;
-    for (int k = 0; k < m && !found; ++k) {
-      if (s[k] != i) continue;
-      found = true;
-      s[k] = s[m - 1];
-      --count[c];
-      if (count[c] & kSpilled)  // a waiting bead takes the slot
-        for (auto it = spill.begin(); it != spill.end(); ++it)
-          if (std::size_t(it->cell) == c) {
-            s[in_slots(c)] = it->bead;
-            ++count[c];
-            spill.erase(it);
-            break;
-          }
-    }
-    if (!found)
-      for (auto it = spill.begin(); it != spill.end(); ++it)
-        if (std::size_t(it->cell) == c && it->bead == i) {
-          spill.erase(it);
-          break;
-        }
-    if (count[c] & kSpilled) {
-      const bool more = std::any_of(spill.begin(), spill.end(), [c](const Spilled& x) { return std::size_t(x.cell) == c; });
-      if (!more) count[c] &= std::uint8_t(~kSpilled);
-    }
-  }
-  void prefetch(int c) const noexcept {
-    __builtin_prefetch(&slots[std::size_t(c) * kSlots]);
-    __builtin_prefetch(&count[std::size_t(c)]);
-  }
-  /// Copies cell c's beads to `out` (which must have room for kSlots plus every spilled
-  /// bead) and returns how many there are. The kSlots slots are copied whatever the count.
-  int gather(int c, std::uint32_t* out) const noexcept {
-    const std::size_t cell = std::size_t(c);
-    std::memcpy(out, &slots[cell * kSlots], sizeof(std::uint32_t) * kSlots);
-    int m = in_slots(cell);
-    if (count[cell] & kSpilled) [[unlikely]]
-      for (const Spilled& x : spill)
-        if (std::size_t(x.cell) == cell) out[m++] = x.bead;
-    return m;
-  }
-  template <class F>
-  void for_each_in(int c, F&& f) const {
-    const std::size_t cell = std::size_t(c);
-    const std::uint32_t* s = &slots[cell * kSlots];
-    for (int k = 0; k < in_slots(cell); ++k) f(s[k]);
-    if (count[cell] & kSpilled)
-      for (const Spilled& x : spill)
-        if (std::size_t(x.cell) == cell) f(x.bead);
-  }
-  int wrap(int c) const noexcept { return c < 0 ? c + n : (c >= n ? c - n : c); }
-};
-
 std::string InvariantReport::report() const {
   std::ostringstream out;
   out << (ok() ? "invariants hold" : "INVARIANTS VIOLATED") << ": " << overlaps << " overlaps (deepest "
@@ -334,39 +232,11 @@ void Simulation::place_beads() {
 }
 
 void Simulation::build_cells() {
-  grid_ = std::make_unique<Grid>();
-  Grid& g = *grid_;
-  g.dims = geometry_ == Geometry::Bilayer ? 2 : 3;
-  // For every offset d of a partner's cell, the cells of the union of the two beads'
-  // neighbourhoods, as offsets from the first bead's cell, with membership bits.
-  union_offsets_.assign(27, {});
-  const int zr = g.dims == 3 ? 1 : 0;
-  for (int dz = -zr; dz <= zr; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        auto& table = union_offsets_[std::size_t((dz + 1) * 9 + (dy + 1) * 3 + (dx + 1))];
-        for (int oz = std::min(-zr, dz - zr); oz <= std::max(zr, dz + zr); ++oz)
-          for (int oy = std::min(-1, dy - 1); oy <= std::max(1, dy + 1); ++oy)
-            for (int ox = std::min(-1, dx - 1); ox <= std::max(1, dx + 1); ++ox) {
-              const bool near_a = std::abs(ox) <= 1 && std::abs(oy) <= 1 && std::abs(oz) <= zr;
-              const bool near_b = std::abs(ox - dx) <= 1 && std::abs(oy - dy) <= 1 && std::abs(oz - dz) <= zr;
-              if (near_a || near_b)
-                table.push_back({std::int8_t(ox), std::int8_t(oy), std::int8_t(oz),
-                                 std::uint8_t((near_a ? 1 : 0) | (near_b ? 2 : 0))});
-            }
-      }
-  g.n = int(std::floor(box_));  // side >= 1 diameter: contacts only between neighbouring cells
-  g.size = box_ / g.n;
-  const std::size_t cells = g.cell_count();
-  g.slots.assign(cells * Grid::kSlots, 0);
-  g.count.assign(cells, 0);
-  g.spill.clear();
-  g.coord.assign(3 * beads_.size(), 0);
+  grid_ = CellGrid(geometry_ == Geometry::Bilayer ? 2 : 3, box_, beads_.size());
   for (std::uint32_t i = 0; i < beads_.size(); ++i) {
-    Bead& b = beads_[i];
-    const double pos[3] = {b.x, b.y, b.z};
-    for (int a = 0; a < g.dims; ++a) g.coord[3 * i + a] = std::clamp(int(std::floor(pos[a] / g.size)), 0, g.n - 1);
-    if (!g.insert(i)) ++counters_.crowded;
+    const Bead& b = beads_[i];
+    grid_.place(i, b.x, b.y, b.z);
+    if (!grid_.insert(i)) ++counters_.crowded;
   }
 }
 
@@ -375,39 +245,18 @@ void Simulation::reorder() {
   // points of the run (construction and every kReorderRebases rebases), so that runs stay
   // deterministic and resumable.
   for (std::uint32_t i = 0; i < beads_.size(); ++i) advance(i, now_);
-  Grid& g = *grid_;
-  const std::size_t n = beads_.size();
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  // Z-order (Morton) of the cell coordinates: a 3 x 3 (x 3) block of cells then lies in a
-  // few nearby stretches of memory, in every direction, not only along x (measured: +50 %
-  // collisions per second at N = 10^5 over plain cell order).
-  auto spread = [](std::uint64_t v, int dims) {
-    std::uint64_t out = 0;
-    for (int b = 0; b < 21; ++b) out |= ((v >> b) & 1u) << (dims * b);
-    return out;
+  const std::vector<std::uint32_t> order = grid_.cell_order();
+  auto permute = [&](auto& v) {
+    const auto copy = v;
+    for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
   };
-  std::vector<std::uint64_t> key(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    key[i] = spread(std::uint64_t(g.coord[3 * i]), g.dims) | (spread(std::uint64_t(g.coord[3 * i + 1]), g.dims) << 1);
-    if (g.dims == 3) key[i] |= spread(std::uint64_t(g.coord[3 * i + 2]), 3) << 2;
-  }
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
-  auto permute = [&](auto& v, std::size_t stride) {
-    auto copy = v;
-    for (std::size_t k = 0; k < n; ++k)
-      for (std::size_t s = 0; s < stride; ++s) v[k * stride + s] = copy[order[k] * stride + s];
-  };
-  permute(beads_, 1);
-  permute(counter_, 1);
-  permute(id_, 1);
-  permute(species_, 1);
-  permute(motion_, 1);
-  permute(last_plate_, 1);
-  permute(g.coord, 3);
-  g.clear();
-  for (std::size_t k = 0; k < n; ++k)
-    if (!g.insert(std::uint32_t(k))) ++counters_.crowded;
+  permute(beads_);
+  permute(counter_);
+  permute(id_);
+  permute(species_);
+  permute(motion_);
+  permute(last_plate_);
+  counters_.crowded += std::int64_t(grid_.renumber(order));
   predict_everything();
 }
 
@@ -576,34 +425,12 @@ void Simulation::earliest_straight(const Bead& a, std::uint32_t self, const std:
   }
 }
 
-int Simulation::pair_cells(std::uint32_t i, std::uint32_t j, int* cells, const std::vector<UnionCell>*& table) const noexcept {
-  const Grid& g = *grid_;
-  const int ci[3] = {g.coord[3 * i], g.coord[3 * i + 1], g.coord[3 * i + 2]};
-  int d[3] = {0, 0, 0};
-  for (int ax = 0; ax < g.dims; ++ax) {
-    int off = g.coord[3 * j + ax] - ci[ax];
-    if (off > 1) off -= g.n;
-    if (off < -1) off += g.n;
-    d[ax] = std::clamp(off, -1, 1);  // colliding beads sit in the same or adjacent cells
-  }
-  // Offsets from i's cell with a membership mask, tabulated once per offset d of j's cell
-  // (27 in 3D, 9 in 2D).
-  table = &union_offsets_[std::size_t((d[2] + 1) * 9 + (d[1] + 1) * 3 + (d[0] + 1))];
-  int n = 0;
-  for (const UnionCell& u : *table) {
-    const int c = g.index(g.wrap(ci[0] + u.dx), g.wrap(ci[1] + u.dy), g.dims == 3 ? g.wrap(ci[2] + u.dz) : 0);
-    g.prefetch(c);  // all in flight together (at N = 10^6 they miss the cache)
-    cells[n++] = c;
-  }
-  return n;
-}
-
 bool Simulation::gathered_scans() const noexcept {
-  return riding_ == 0 && grid_->spill.size() <= Grid::kMaxSpillFast;
+  return riding_ == 0 && grid_.spilled() <= CellGrid::kMaxSpillFast;
 }
 
 void Simulation::predict_both(std::uint32_t i, std::uint32_t j, int* cells, int n_cells,
-                              const std::vector<UnionCell>* table) {
+                              const std::vector<CellGrid::UnionCell>* table) {
   // After a collision both beads need every pair prediction afresh; their neighbourhoods
   // overlap (adjacent cells), so one sweep over the union loads each neighbour once and
   // serves both.
@@ -612,7 +439,7 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j, int* cells, int 
     predict_all_of(j);
     return;
   }
-  const Grid& g = *grid_;
+  const CellGrid& g = grid_;
   const Bead& a = beads_[i];
   const Bead& b = beads_[j];
   Pending& pa = pending_[i];
@@ -621,14 +448,14 @@ void Simulation::predict_both(std::uint32_t i, std::uint32_t j, int* cells, int 
   std::uint32_t partner_a = kNoPartner, partner_b = kNoPartner;
   // Gather the neighbours of each bead, copying whole cells (no branch on their counts),
   // then prefetch the records, so that the bead loads are in flight together.
-  constexpr std::size_t kRoom = kUnionCells * Grid::kSlots + Grid::kMaxSpillFast;
+  constexpr std::size_t kRoom = CellGrid::kUnionCells * CellGrid::kSlots + CellGrid::kMaxSpillFast;
   std::uint32_t near_a[kRoom], near_b[kRoom];
   int count_a = 0, count_b = 0;
   for (int k = 0; k < n_cells; ++k) {
-    const UnionCell& u = (*table)[std::size_t(k)];
+    const CellGrid::UnionCell& u = (*table)[std::size_t(k)];
     const int c = cells[k];
     const int m = g.gather(c, near_a + count_a);
-    std::memcpy(near_b + count_b, near_a + count_a, sizeof(std::uint32_t) * std::size_t(std::max(m, Grid::kSlots)));
+    std::memcpy(near_b + count_b, near_a + count_a, sizeof(std::uint32_t) * std::size_t(std::max(m, CellGrid::kSlots)));
     count_a += (u.mask & 1) ? m : 0;
     count_b += (u.mask & 2) ? m : 0;
   }
@@ -667,7 +494,7 @@ inline double Simulation::pair_time(std::uint32_t i, const Bead& a, double speed
 }
 
 void Simulation::scan_cell(std::uint32_t i, const Bead& a, int c, Pending& p) const {
-  const Grid& g = *grid_;
+  const CellGrid& g = grid_;
   const bool straight = riding_ == 0;  // no bead rides a plate: every pair moves straight
   double best = p.pair;
   std::uint32_t partner = p.partner;
@@ -700,10 +527,10 @@ void Simulation::scan_cells(std::uint32_t i, const Bead& a, const int* cells, in
   }
   // Gather the neighbours first, copying whole cells (no branch on their counts), then
   // prefetch their records, so that the bead loads are in flight together.
-  const Grid& g = *grid_;
+  const CellGrid& g = grid_;
   double best = p.pair;
   std::uint32_t partner = p.partner;
-  std::uint32_t who[27 * Grid::kSlots + Grid::kMaxSpillFast];
+  std::uint32_t who[CellGrid::kMaxNeighbourhood * CellGrid::kSlots + CellGrid::kMaxSpillFast];
   int gathered = 0;
   for (int c = 0; c < count; ++c) g.prefetch(cells[c]);
   for (int c = 0; c < count; ++c) gathered += g.gather(cells[c], who + gathered);
@@ -717,42 +544,19 @@ void Simulation::scan_cells(std::uint32_t i, const Bead& a, const int* cells, in
 void Simulation::predict_pairs(std::uint32_t i, const Bead& a, Pending& p) const {
   p.pair = kNever;
   p.partner = kNoPartner;
-  int cells[27];
-  const int n = neighbourhood(i, cells);
+  int cells[CellGrid::kMaxNeighbourhood];
+  const int n = grid_.neighbourhood(i, cells);
   scan_cells(i, a, cells, n, p);
 }
 
-int Simulation::neighbourhood(std::uint32_t i, int* cells) const noexcept {
-  const Grid& g = *grid_;
-  const int cx = g.coord[3 * i], cy = g.coord[3 * i + 1], cz = g.coord[3 * i + 2];
-  const int xs[3] = {g.wrap(cx - 1), cx, g.wrap(cx + 1)};
-  const int ys[3] = {g.wrap(cy - 1), cy, g.wrap(cy + 1)};
-  int n = 0;
-  if (g.dims == 2) {
-    for (const int y : ys)
-      for (const int x : xs) cells[n++] = g.index(x, y, 0);
-  } else {
-    const int zs[3] = {g.wrap(cz - 1), cz, g.wrap(cz + 1)};
-    for (const int z : zs)
-      for (const int y : ys)
-        for (const int x : xs) cells[n++] = g.index(x, y, z);
-  }
-  return n;
-}
-
 void Simulation::predict_cell(std::uint32_t i, const Bead& b, Pending& p) const {
-  const Grid& g = *grid_;
   const double pos[3] = {b.x, b.y, b.z};
   const double vel[3] = {b.vx, b.vy, b.vz};
-  p.cell = kNever;
-  for (int a = 0; a < g.dims; ++a) {
-    const int c = g.coord[3 * i + a];
-    const double t = b.t + cell_exit_time(pos[a], vel[a], c * g.size, (c + 1) * g.size);
-    if (t < p.cell) {
-      p.cell = t;
-      p.axis = std::uint8_t(a);
-      p.direction = std::int8_t(vel[a] > 0.0 ? 1 : -1);
-    }
+  const CellGrid::Exit exit = grid_.next_exit(i, b.t, pos, vel);
+  p.cell = exit.time;
+  if (exit.time < kNever) {  // else the axis and direction stay as they were (they are saved)
+    p.axis = exit.axis;
+    p.direction = exit.direction;
   }
 }
 
@@ -806,10 +610,10 @@ void Simulation::synchronise() { predict_everything(); }
 
 void Simulation::collide_pair(std::uint32_t i, std::uint32_t j) {
   // The cells the new predictions scan: their slots load while the impact is computed.
-  int cells[kUnionCells];
-  const std::vector<UnionCell>* table = nullptr;
+  int cells[CellGrid::kUnionCells];
+  const std::vector<CellGrid::UnionCell>* table = nullptr;
   int n_cells = 0;
-  if (gathered_scans()) n_cells = pair_cells(i, j, cells, table);
+  if (gathered_scans()) n_cells = grid_.pair_union(i, j, cells, table);
   advance(i, now_);
   advance(j, now_);
   Bead& a = beads_[i];
@@ -925,15 +729,15 @@ void Simulation::impact_plate(std::uint32_t i, core::Plate plate) {
 
 void Simulation::cross_cell(std::uint32_t i) {
   advance(i, now_);
-  Grid& g = *grid_;
+  CellGrid& g = grid_;
   Pending& p = pending_[i];
   const int axis = p.axis, dir = p.direction;
   // The layer of cells that becomes adjacent, beyond the entered cell: its slots load
   // while the bead moves between the cells' lists.
-  int entered[3] = {g.coord[3 * i], g.coord[3 * i + 1], g.coord[3 * i + 2]};
+  int entered[3] = {g.coord(i, 0), g.coord(i, 1), g.coord(i, 2)};
   entered[axis] = g.wrap(entered[axis] + dir);
   entered[axis] = g.wrap(entered[axis] + dir);  // one further: the new layer's coordinate
-  const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : (g.dims == 3 ? 2 : -1);
+  const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : (g.dims() == 3 ? 2 : -1);
   int layer[9];
   int n = 0;
   for (int du = -1; du <= 1; ++du) {
@@ -941,22 +745,16 @@ void Simulation::cross_cell(std::uint32_t i) {
       int q[3] = {entered[0], entered[1], entered[2]};
       q[u] = g.wrap(q[u] + du);
       if (v >= 0) q[v] = g.wrap(q[v] + dv);
-      layer[n] = g.index(q[0], q[1], g.dims == 3 ? q[2] : 0);
+      layer[n] = g.index(q[0], q[1], g.dims() == 3 ? q[2] : 0);
       g.prefetch(layer[n++]);
     }
   }
   g.remove(i);
-  int& c = g.coord[3 * i + axis];
-  c += dir;
+  const int wrapped = g.step(i, axis, dir);
   Bead& b = beads_[i];
   double* pos = axis == 0 ? &b.x : (axis == 1 ? &b.y : &b.z);
-  if (c >= g.n) {
-    c = 0;
-    *pos -= box_;
-  } else if (c < 0) {
-    c = g.n - 1;
-    *pos += box_;
-  }
+  if (wrapped < 0) *pos -= box_;
+  else if (wrapped > 0) *pos += box_;
   if (!g.insert(i)) ++counters_.crowded;
   ++counters_.cell;
   // The trajectory is unchanged: the plate prediction stands, and so does the pair one if
@@ -992,7 +790,7 @@ void Simulation::prefetch_bead(std::uint32_t i) const noexcept {
   __builtin_prefetch(&beads_[i]);
   __builtin_prefetch(&pending_[i]);
   __builtin_prefetch(&counter_[i]);
-  __builtin_prefetch(&grid_->coord[3 * std::size_t(i)]);
+  grid_.prefetch_coord(i);
   __builtin_prefetch(&species_[i]);
   __builtin_prefetch(&motion_[i]);
   queue_.prefetch(i);
@@ -1108,14 +906,14 @@ RunStatus Simulation::run_until(double until, std::uint64_t max_events) {
 
 template <class F>
 void Simulation::for_each_near_pair(const std::vector<BeadView>& views, F&& f) const {
-  const Grid& g = *grid_;
-  const int zr = g.dims == 3 ? 1 : 0;
+  const CellGrid& g = grid_;
+  const int zr = g.dims() == 3 ? 1 : 0;
   for (std::uint32_t i = 0; i < views.size(); ++i) {
-    const int cx = g.coord[3 * i], cy = g.coord[3 * i + 1], cz = g.coord[3 * i + 2];
+    const int cx = g.coord(i, 0), cy = g.coord(i, 1), cz = g.coord(i, 2);
     for (int oz = -zr; oz <= zr; ++oz)
       for (int oy = -1; oy <= 1; ++oy)
         for (int ox = -1; ox <= 1; ++ox) {
-          const int c = g.index(g.wrap(cx + ox), g.wrap(cy + oy), g.dims == 3 ? g.wrap(cz + oz) : 0);
+          const int c = g.index(g.wrap(cx + ox), g.wrap(cy + oy), g.dims() == 3 ? g.wrap(cz + oz) : 0);
           g.for_each_in(c, [&](std::uint32_t j) {
             if (j <= i) return;
             const BeadView& a = views[i];
@@ -1166,15 +964,15 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
     const double closing = dx * (w.vx - u.vx) + dy * (w.vy - u.vy) + dz * (w.vz - u.vz);
     return std::sqrt(dx * dx + dy * dy + dz * dz) - 1.0 <= tolerance && std::abs(closing) <= probe_speed;
   };
-  const Grid& g = *grid_;
+  const CellGrid& g = grid_;
   for (std::uint32_t i = 0; i < beads_.size(); ++i) {
     const Bead b = at_now(i);
     Pending p{kNever, kNever, kNever, kNoPartner, 0, 0, 0, EventType::None, 0};
     predict_wall(i, b, p);
     bool missed = (p.wall_type == EventType::Bottom || p.wall_type == EventType::Top) && p.wall < next - slack;
     const double speed = std::abs(b.vx) + std::abs(b.vy) + std::abs(b.vz);
-    int cells[27];
-    const int n = neighbourhood(i, cells);
+    int cells[CellGrid::kMaxNeighbourhood];
+    const int n = g.neighbourhood(i, cells);
     for (int k = 0; k < n && !missed; ++k)
       g.for_each_in(cells[k], [&](std::uint32_t j) {
         if (j == i) return;
@@ -1190,8 +988,7 @@ InvariantReport Simulation::check_invariants(double tolerance) const {
 std::size_t Simulation::bytes() const noexcept {
   const std::size_t n = beads_.size();
   std::size_t total = n * (sizeof(Bead) + sizeof(std::uint32_t) * 2 + sizeof(std::uint8_t) + 2 * sizeof(Motion));
-  total += grid_->slots.size() * sizeof(std::uint32_t) + grid_->count.size() + n * 3 * sizeof(std::int32_t) +
-           grid_->spill.capacity() * sizeof(Grid::Spilled);
+  total += grid_.bytes();
   total += queue_.bytes();
   return total;
 }
@@ -1224,11 +1021,7 @@ void Simulation::save(std::ostream& stream) const {
   out.put_vector(id_);
   out.put_vector(species_);
   out.put_vector(motion_);
-  out.put_vector(grid_->coord);
-  // Cell contents in order (their order decides ties between equal predictions).
-  out.put_vector(grid_->slots);
-  out.put_vector(grid_->count);
-  out.put_vector(grid_->spill);
+  grid_.save(out);
   out.put_vector(pending_);
   out.put_vector(last_plate_);
   std::ostringstream rng;
@@ -1250,7 +1043,6 @@ void Simulation::load(std::istream& stream) {
   if (written_for != fingerprint(params_))
     throw std::runtime_error("checkpoint: written for other parameters (one of " + field_names() +
                              " differs from the scene's)");
-  const std::size_t cells = grid_->count.size();
   in.get(epoch_);
   in.get(now_);
   in.get(counters_);
@@ -1260,43 +1052,21 @@ void Simulation::load(std::istream& stream) {
   in.get_vector(species_);
   in.get_vector(motion_);
   riding_ = std::count_if(motion_.begin(), motion_.end(), [](Motion m) { return m != Motion::Flying; });
-  in.get_vector(grid_->coord);
-  in.get_vector(grid_->slots);
-  in.get_vector(grid_->count);
-  in.get_vector(grid_->spill);
+  grid_.load(in);
   in.get_vector(pending_);
   in.get_vector(last_plate_);
   // Every array must match the scene (or the run would read past their ends).
-  const Grid& g = *grid_;
   if (beads_.size() != n || counter_.size() != n || id_.size() != n || species_.size() != n ||
-      motion_.size() != n || g.coord.size() != 3 * n || g.count.size() != cells ||
-      g.slots.size() != cells * Grid::kSlots || g.spill.size() > n || pending_.size() != n || last_plate_.size() != n)
+      motion_.size() != n || !grid_.fits(n) || pending_.size() != n || last_plate_.size() != n)
     throw std::runtime_error("checkpoint: corrupt (its arrays do not match the scene's " + std::to_string(n) +
-                             " beads and " + std::to_string(cells) + " cells)");
-  for (std::size_t i = 0; i < n; ++i) {
-    bool ok = species_[i] < n_species_ && std::uint8_t(motion_[i]) <= std::uint8_t(Motion::RidingTop) &&
-              std::uint8_t(last_plate_[i]) <= std::uint8_t(Motion::RidingTop) &&
-              (pending_[i].partner == kNoPartner || pending_[i].partner < n);
-    for (int a = 0; a < 3; ++a) ok = ok && g.coord[3 * i + a] >= 0 && g.coord[3 * i + a] < (a < g.dims ? g.n : 1);
+                             " beads and " + std::to_string(grid_.cell_count()) + " cells)");
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const bool ok = species_[i] < n_species_ && std::uint8_t(motion_[i]) <= std::uint8_t(Motion::RidingTop) &&
+                    std::uint8_t(last_plate_[i]) <= std::uint8_t(Motion::RidingTop) &&
+                    (pending_[i].partner == kNoPartner || pending_[i].partner < n) && grid_.in_range(i);
     if (!ok) throw std::runtime_error("checkpoint: corrupt (bead " + std::to_string(i) + " does not fit the scene)");
   }
-  // Every bead in exactly one cell, the one its coordinates name.
-  std::vector<std::uint8_t> seen(n, 0);
-  auto place = [&](std::size_t c, std::uint32_t k) {
-    if (k >= n || seen[k] || std::size_t(g.cell_of(k)) != c) throw std::runtime_error("checkpoint: corrupt cell lists");
-    seen[k] = 1;
-  };
-  for (std::size_t c = 0; c < cells; ++c) {
-    if (g.in_slots(c) > Grid::kSlots) throw std::runtime_error("checkpoint: corrupt cell lists");
-    for (int k = 0; k < g.in_slots(c); ++k) place(c, g.slots[c * Grid::kSlots + std::size_t(k)]);
-  }
-  for (const Grid::Spilled& x : g.spill) {
-    if (x.cell < 0 || std::size_t(x.cell) >= cells || g.count[std::size_t(x.cell)] != (Grid::kSlots | Grid::kSpilled))
-      throw std::runtime_error("checkpoint: corrupt cell lists");
-    place(std::size_t(x.cell), x.bead);
-  }
-  if (std::count(seen.begin(), seen.end(), std::uint8_t(1)) != std::ptrdiff_t(n))
-    throw std::runtime_error("checkpoint: corrupt cell lists");
+  if (!grid_.lists_consistent(n)) throw std::runtime_error("checkpoint: corrupt cell lists");
   const auto len = in.get<std::uint64_t>();
   if (len > 1 << 20) throw std::runtime_error("checkpoint: corrupt generator state");
   std::istringstream rng(in.get_bytes(std::size_t(len)));

@@ -6,6 +6,7 @@
 syncseg_add_test(edmd_params_test SOURCES params_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_serialize_test SOURCES serialize_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_kernels_test SOURCES kernels_test.cpp LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_cells_test SOURCES cells_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_scheduler_test SOURCES scheduler_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_simulation_test SOURCES simulation_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_invariants_test SOURCES invariants_test.cpp LIBS syncseg::edmd LABELS edmd)

@@ -27,6 +27,7 @@
 
 #include "syncseg/core/contact.hpp"
 #include "syncseg/core/plates.hpp"
+#include "syncseg/edmd/cells.hpp"
 #include "syncseg/edmd/params.hpp"
 #include "syncseg/edmd/scheduler.hpp"
 
@@ -203,11 +204,6 @@ class Simulation {
   std::string report() const;
 
  private:
-  struct Grid;
-  struct UnionCell {
-    std::int8_t dx, dy, dz;
-    std::uint8_t mask;  // bit 0: in the first bead's neighbourhood, bit 1: in the second's
-  };
   /// A bead's pending events by kind; its queue key is the earliest of the three. Kept
   /// apart so that an event re-predicts only what it changed: a cell crossing keeps the
   /// plate prediction (the trajectory is the same) and scans only the newly adjacent cells.
@@ -240,8 +236,6 @@ class Simulation {
 
   // Predictions, from bead i's state `self` at now; they write into `p` only.
   void predict_pairs(std::uint32_t i, const Bead& self, Pending& p) const;
-  // The cells around bead i's (9 in the bilayer, 27 in the cube); returns their count.
-  int neighbourhood(std::uint32_t i, int* cells) const noexcept;
   // The contact time of bead i (state `self` at now, |v|_1 = speed) with bead j, as a scan
   // predicts it (`straight`: no bead rides); kNever for a riding pair with nothing before
   // `again`, when it is to be looked at again.
@@ -260,16 +254,13 @@ class Simulation {
   // bound riding_pair_time steps with, and so the closing speed a pressed pair can reach.
   double relative_acceleration_bound() const noexcept { return gravity_ + plates_.amplitude * omega_ * omega_; }
   void predict_all_of(std::uint32_t i);  // all three kinds, then schedule
-  // The cells of the union of i's and j's neighbourhoods (at most kUnionCells), their slots
-  // prefetched; `table` tells each one's membership.
-  static constexpr int kUnionCells = 54;
-  int pair_cells(std::uint32_t i, std::uint32_t j, int* cells, const std::vector<UnionCell>*& table) const noexcept;
   // Scans gather whole cells and evaluate the neighbours together unless a bead rides a
   // plate (pairs with it are not straight) or many beads wait in the grid's spill list.
   bool gathered_scans() const noexcept;
   // predict_all_of() for two beads that just collided, scanning the union's cells once:
-  // `cells` and `table` from pair_cells() (a collision does not change gathered_scans()).
-  void predict_both(std::uint32_t i, std::uint32_t j, int* cells, int n_cells, const std::vector<UnionCell>* table);
+  // `cells` and `table` from CellGrid::pair_union() (a collision does not change gathered_scans()).
+  void predict_both(std::uint32_t i, std::uint32_t j, int* cells, int n_cells,
+                    const std::vector<CellGrid::UnionCell>* table);
   void schedule(std::uint32_t i) noexcept;
   void predict_everything();
 
@@ -307,8 +298,7 @@ class Simulation {
   std::vector<double> pair_eps_;   // species × species
   std::size_t n_species_ = 0;
 
-  std::unique_ptr<Grid> grid_;
-  std::vector<std::vector<UnionCell>> union_offsets_;  // by the partner's cell offset
+  CellGrid grid_;
   Scheduler queue_;
   std::unique_ptr<core::ContactSolver> contact_;
   core::PlateMotion plates_;
