@@ -4,6 +4,10 @@ add_library(syncseg_edmd
   src/params.cpp
   src/scheduler.cpp
   src/simulation.cpp
+  src/predictions.cpp
+  src/events.cpp
+  src/invariants.cpp
+  src/checkpoint.cpp
   src/observers/segregation.cpp
   src/observers/collision_angles.cpp
   src/observers/plate_phases.cpp

@@ -225,13 +225,14 @@ class Simulation {
   void adopt(const std::vector<InitialBead>& beads);
   void start_queue();  // queue and predictions for the placed beads, once the cells are built
   // f(i, j, distance) for every pair i < j in neighbouring cells (views: the beads at now).
+  // (The inline members and this template are defined in edmd/src/simulation_internal.hpp.)
   template <class F>
   void for_each_near_pair(const std::vector<BeadView>& views, F&& f) const;
   void build_cells();
   void reorder();
-  void advance(std::uint32_t i, double t) noexcept;  // free flight (or ride) of bead i to t
-  void advance_copy(std::uint32_t i, Bead& b, double t) const noexcept;  // the same, on a copy
-  Bead at_now(std::uint32_t i) const noexcept;
+  inline void advance(std::uint32_t i, double t) noexcept;  // free flight (or ride) of bead i to t
+  inline void advance_copy(std::uint32_t i, Bead& b, double t) const noexcept;  // the same, on a copy
+  inline Bead at_now(std::uint32_t i) const noexcept;
   double phase_at(double t) const noexcept { return omega_ * t; }
 
   // Predictions, from bead i's state `self` at now; they write into `p` only.
@@ -239,8 +240,8 @@ class Simulation {
   // The contact time of bead i (state `self` at now, |v|_1 = speed) with bead j, as a scan
   // predicts it (`straight`: no bead rides); kNever for a riding pair with nothing before
   // `again`, when it is to be looked at again.
-  double pair_time(std::uint32_t i, const Bead& self, double speed, std::uint32_t j, bool straight,
-                   double& again) const;
+  inline double pair_time(std::uint32_t i, const Bead& self, double speed, std::uint32_t j, bool straight,
+                          double& again) const;
   void scan_cell(std::uint32_t i, const Bead& self, int cell, Pending& p) const;
   void scan_cells(std::uint32_t i, const Bead& self, const int* cells, int count, Pending& p) const;
   // The earliest straight-line contact of bead `self` (state a) with the listed beads,
@@ -261,7 +262,7 @@ class Simulation {
   // `cells` and `table` from CellGrid::pair_union() (a collision does not change gathered_scans()).
   void predict_both(std::uint32_t i, std::uint32_t j, int* cells, int n_cells,
                     const std::vector<CellGrid::UnionCell>* table);
-  void schedule(std::uint32_t i) noexcept;
+  inline void schedule(std::uint32_t i) noexcept;
   void predict_everything();
 
   void prefetch_bead(std::uint32_t i) const noexcept;  // start loading every array's entry of bead i
