@@ -22,49 +22,59 @@ if(GIT_FOUND)
     set(SYNCSEG_GIT_DESCRIBE "")
   endif()
 endif()
-configure_file(syncseg/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/syncseg/version.hpp @ONLY)
+configure_file(src/cli/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/syncseg/tools/cli/version.hpp @ONLY)
 
+# One library in layers; each layer includes only the layers listed before it (checked by
+# tests/tools/tools_layers_test): cli → io → scene → figures → run → commands.
 add_library(syncseg_tools STATIC
-  syncseg/text.cpp
-  syncseg/cli.cpp
-  syncseg/schema.cpp
-  syncseg/scene_document.cpp
-  syncseg/run_info.cpp
-  syncseg/csv.cpp
-  syncseg/output.cpp
-  syncseg/progress.cpp
-  syncseg/figure.cpp
-  syncseg/bounce_scene.cpp
-  syncseg/ensemble.cpp
-  syncseg/contact_reference.cpp
-  syncseg/bounce.cpp
-  syncseg/bench.cpp
-  syncseg/bench_core.cpp
-  syncseg/json.cpp
-  syncseg/ps_scene.cpp
-  syncseg/window.cpp
-  syncseg/orbit.cpp
-  syncseg/regions_figure.cpp
-  syncseg/windows_map.cpp
-  syncseg/fig3.cpp
-  syncseg/bench_ps.cpp
-  syncseg/xyz.cpp
-  syncseg/simulate_scene.cpp
-  syncseg/simulate_checkpoint.cpp
-  syncseg/simulate_figures.cpp
-  syncseg/simulate_outputs.cpp
-  syncseg/simulate.cpp
-  syncseg/phase_diagram.cpp
-  syncseg/bench_edmd.cpp)
+  # cli/: the program's conventions: errors and exit codes, text, the run's identity, progress.
+  src/cli/text.cpp
+  src/cli/cli.cpp
+  src/cli/progress.cpp
+  # io/: file formats: CSV with # headers, JSON, extended XYZ, all-or-nothing output batches.
+  src/io/run_info.cpp
+  src/io/csv.cpp
+  src/io/json.cpp
+  src/io/xyz.cpp
+  src/io/output.cpp
+  src/io/gnuplot.cpp
+  # scene/: the TOML document, the key schema, and each family of subcommands' scene.
+  src/scene/schema.cpp
+  src/scene/scene_document.cpp
+  src/scene/bounce_scene.cpp
+  src/scene/ps_scene.cpp
+  src/scene/simulate_scene.cpp
+  # figures/: gnuplot figures.
+  src/figures/altitude.cpp
+  src/figures/regions.cpp
+  src/figures/simulate.cpp
+  # run/: carrying simulations through: checkpoints, the dilute-limit ensemble.
+  src/run/ensemble.cpp
+  src/run/checkpoint.cpp
+  # commands/: one file (or folder) per subcommand: flags -> scene -> library -> outputs.
+  src/commands/bounce.cpp
+  src/commands/window.cpp
+  src/commands/orbit.cpp
+  src/commands/windows_map.cpp
+  src/commands/fig3.cpp
+  src/commands/simulate/outputs.cpp
+  src/commands/simulate/simulate.cpp
+  src/commands/phase_diagram.cpp
+  src/commands/bench/bench.cpp
+  src/commands/bench/contact_reference.cpp
+  src/commands/bench/core.cpp
+  src/commands/bench/ps.cpp
+  src/commands/bench/edmd.cpp)
 target_compile_features(syncseg_tools PUBLIC cxx_std_20)
-# Headers are included as "syncseg/<file>.hpp" (core's are "syncseg/core/<file>.hpp").
+# Headers are included as "syncseg/tools/<layer>/<file>.hpp", apart from the libraries'
+# "syncseg/core/...", "syncseg/edmd/...".
 target_include_directories(syncseg_tools
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(syncseg_tools
   PUBLIC syncseg::core syncseg::ps_analysis syncseg::edmd CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt Threads::Threads
   PRIVATE $<BUILD_INTERFACE:syncseg_build_flags>)
 
-add_executable(syncseg syncseg/main.cpp)
+add_executable(syncseg src/main.cpp)
 target_link_libraries(syncseg PRIVATE syncseg_tools $<BUILD_INTERFACE:syncseg_build_flags>)
 install(TARGETS syncseg RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

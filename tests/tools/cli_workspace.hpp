@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "syncseg/output.hpp"
+#include "syncseg/tools/io/output.hpp"
 #include "syncseg_program.hpp"
 
 namespace syncseg_test {

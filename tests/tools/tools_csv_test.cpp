@@ -13,9 +13,9 @@
 #include <sstream>
 #include <string>
 
-#include "syncseg/csv.hpp"
-#include "syncseg/text.hpp"
-#include "syncseg/run_info.hpp"
+#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/io/run_info.hpp"
 
 using namespace syncseg::tools;
 using Catch::Matchers::StartsWith;

@@ -7,10 +7,10 @@
 #include <numbers>
 #include <random>
 
-#include "syncseg/circular.hpp"
-#include "syncseg/contact_reference.hpp"
+#include "syncseg/tools/run/circular.hpp"
+#include "syncseg/tools/commands/bench/contact_reference.hpp"
 #include "syncseg/core/contact.hpp"
-#include "syncseg/ensemble.hpp"
+#include "syncseg/tools/run/ensemble.hpp"
 
 using namespace syncseg::tools;
 namespace core = syncseg::core;

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "syncseg/errors.hpp"
-#include "syncseg/json.hpp"
-#include "syncseg/scene_document.hpp"
-#include "syncseg/scene_keys.hpp"
+#include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/io/json.hpp"
+#include "syncseg/tools/scene/scene_document.hpp"
+#include "syncseg/tools/scene/scene_keys.hpp"
 
 using namespace syncseg::tools;
 using Catch::Matchers::Contains;

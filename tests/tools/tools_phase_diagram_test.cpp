@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "cli_workspace.hpp"
-#include "syncseg/text.hpp"
+#include "syncseg/tools/cli/text.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;

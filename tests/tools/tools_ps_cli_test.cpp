@@ -14,7 +14,7 @@
 #include <string>
 
 #include "cli_workspace.hpp"
-#include "syncseg/json.hpp"
+#include "syncseg/tools/io/json.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
 
 namespace fs = std::filesystem;

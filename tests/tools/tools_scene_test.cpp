@@ -7,10 +7,10 @@
 #include <fstream>
 #include <string>
 
-#include "syncseg/bounce_scene.hpp"
-#include "syncseg/errors.hpp"
-#include "syncseg/scene_document.hpp"
-#include "syncseg/text.hpp"
+#include "syncseg/tools/scene/bounce_scene.hpp"
+#include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/scene/scene_document.hpp"
+#include "syncseg/tools/cli/text.hpp"
 
 using namespace syncseg::tools;
 using Catch::Matchers::Contains;

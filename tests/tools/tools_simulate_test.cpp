@@ -22,10 +22,10 @@
 #include <vector>
 
 #include "cli_workspace.hpp"
-#include "syncseg/errors.hpp"
-#include "syncseg/scene_document.hpp"
-#include "syncseg/simulate_scene.hpp"
-#include "syncseg/text.hpp"
+#include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/scene/scene_document.hpp"
+#include "syncseg/tools/scene/simulate_scene.hpp"
+#include "syncseg/tools/cli/text.hpp"
 
 namespace fs = std::filesystem;
 using namespace syncseg::tools;

@@ -1,0 +1,45 @@
+#pragma once
+// Every subcommand of `syncseg`, one file each, registered by main.cpp. A subcommand is
+// thin: parse its flags, validate (scene + flags), call a library, write the outputs.
+//
+// Each register_<name> adds a CLI11 subcommand whose callback does the work; errors
+// leave it as InputError (bad input, exit 2) or RunError (exit 1). The Invocation (the
+// command line, for output headers) must outlive the parse.
+
+#include <CLI/CLI.hpp>
+
+#include "syncseg/tools/io/run_info.hpp"
+
+namespace syncseg::tools {
+
+/// `syncseg bounce [scene.toml] [flags]`: K beads in the dilute limit (Figs. 1 and 2).
+void register_bounce(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg window [scene.toml] [flags]`: PS windows in Gamma at three levels, per species.
+void register_window(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg orbit [scene.toml] [flags]`: every period-1 orbit at one Gamma.
+void register_orbit(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg windows-map [scene.toml] [flags]`: the windows over f, H or g; Fig. 7; closed-form accuracy.
+void register_windows_map(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg fig3 [scene.toml] [flags]`: plate phases at the impacts against Gamma (paper Fig. 3).
+void register_fig3(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg simulate [scene.toml] [--resume] [flags]`: the many-bead bilayer (Figs. 4, 5, 6).
+void register_simulate(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg phase-diagram [scene.toml] [--resume] [--jobs N]`: Fig. 7 by simulation, against the prediction.
+void register_phase_diagram(CLI::App& app, const Invocation& invocation);
+
+/// `syncseg bench <what>`: the group of benchmarks (bench.cpp).
+void register_bench(CLI::App& app, const Invocation& invocation);
+/// `syncseg bench core`: first-contact solves/s and one-bead collisions/s with the error achieved.
+void register_bench_core(CLI::App& bench, const Invocation& invocation);
+/// `syncseg bench ps`: one exact window and the Fig. 7 map against brute-force Gamma scans.
+void register_bench_ps(CLI::App& bench, const Invocation& invocation);
+/// `syncseg bench edmd`: events/s and collisions/s of the event-driven simulator against N.
+void register_bench_edmd(CLI::App& bench, const Invocation& invocation);
+
+}  // namespace syncseg::tools

@@ -1,0 +1,137 @@
+#pragma once
+// What the ps_analysis subcommands (window, orbit, windows-map, fig3, bench ps) share:
+// the scene keys of the one-bead physics without Γ ([drive] frequency, [gap] H, gravity,
+// [species.<name>] restitution), the window search options, the basin check options, the
+// flags that override them, and the JSON and text forms of orbits, multipliers and
+// window ends.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "syncseg/tools/io/json.hpp"
+#include "syncseg/tools/io/output.hpp"
+#include "syncseg/ps_analysis/basin.hpp"
+#include "syncseg/ps_analysis/orbit_solver.hpp"
+#include "syncseg/ps_analysis/windows.hpp"
+#include "syncseg/tools/scene/scene_document.hpp"
+#include "syncseg/tools/scene/scene_keys.hpp"
+
+namespace syncseg::tools {
+
+// ---- schema pieces -------------------------------------------------------------------
+
+/// name, description, gravity.
+std::vector<KeySpec> ps_root_keys(const std::string& what);
+/// [drive]: frequency, and the amplitude when `amplitude` (the orbit scene: one Γ).
+TableSpec ps_drive_table(bool amplitude, double default_amplitude = 0.1);
+/// [gap]: H.
+TableSpec ps_gap_table();
+/// [species.<name>]: restitution in [0, 1).
+TableSpec ps_species_table(std::vector<std::string> default_entries);
+/// [window]: ps::WindowOptions (the searched Γ range and the scan's resolution).
+TableSpec ps_window_table();
+/// [attractor]: the unique-attractor level (ps::BasinOptions, probe step, resolution).
+TableSpec ps_attractor_table(bool enabled_by_default);
+/// [output]: dir (and csv, a switch, when `csv_switch`).
+TableSpec ps_output_table(bool csv_switch);
+
+// ---- reading -------------------------------------------------------------------------
+
+struct PsSpecies {
+  std::string name;
+  double restitution = 0.5;
+};
+
+/// The scene's name ("name", else the file's stem, else `fallback`), safe as a file name.
+std::string ps_scene_name(const SceneDocument& doc, const std::string& fallback);
+/// ε of every species; each species' parameters are validated by ps (OrbitParams::validate).
+std::vector<PsSpecies> read_ps_species(const SceneDocument& doc, const ps::OrbitParams& base);
+/// f, H, g (restitution left at its default); validated, errors at the scene key.
+ps::OrbitParams read_orbit_params(const SceneDocument& doc);
+ps::OrbitParams with_restitution(ps::OrbitParams params, double restitution);
+ps::WindowOptions read_window_options(const SceneDocument& doc);
+
+struct AttractorRequest {
+  bool enabled = true;
+  ps::BasinOptions basin;
+  double probe_step = 2.5e-3;
+  double resolution = 1e-3;
+  int samples() const noexcept { return basin.velocity_samples * basin.phase_samples; }
+};
+AttractorRequest read_attractor_request(const SceneDocument& doc);
+
+// ---- figures -------------------------------------------------------------------------
+
+/// The keys of a figure table: width, height, keep_script, title.
+std::vector<KeySpec> figure_keys(std::int64_t width, std::int64_t height);
+
+struct FigureOptions {
+  std::int64_t width = 1200, height = 800;
+  bool keep_script = false;
+  std::string title;  ///< "" for the subcommand's own
+};
+FigureOptions read_figure_options(const SceneDocument& doc, const std::string& table);
+
+/// gnuplot on PATH; otherwise InputError at `table` (the figure's scene table).
+std::filesystem::path require_gnuplot(const SceneDocument& doc, const std::string& table);
+
+/// Write `script` (it draws to the gnuplot variable `outfile`) and run gnuplot on it:
+/// stages <base>.png, and <base>.gp when `keep_script`.
+void render_figure(OutputBatch& batch, const std::filesystem::path& gnuplot, const std::string& base,
+                   const std::string& script, bool keep_script);
+
+/// The first lines of every figure script: terminal, output, title.
+std::string figure_preamble(const FigureOptions& figure, const std::string& default_output, const std::string& title);
+
+// ---- flags ---------------------------------------------------------------------------
+
+/// --observe a,b: add the tables observe.a, observe.b (each must be one of `allowed`).
+void apply_observe(SceneDocument& doc, const std::vector<std::string>& what, const std::vector<std::string>& allowed);
+
+/// --eps, --H, --f, --g: the physics flags of every ps subcommand.
+struct PhysicsFlags {
+  std::vector<double> eps;
+  double room = 0, frequency = 0, gravity = 0;
+  CLI::Option *eps_opt{}, *room_opt{}, *frequency_opt{}, *gravity_opt{};
+  void add_to(CLI::App* sub, bool with_frequency = true);
+  /// --eps e1[,e2,...]: one value per species of the scene, in order; without species in
+  /// the scene they name new species A, B, C, ...
+  void apply(SceneDocument& doc) const;
+};
+
+/// --gamma-range LOW,HIGH → window.gamma_low, window.gamma_high.
+struct GammaRangeFlag {
+  std::vector<double> range;
+  CLI::Option* opt{};
+  void add_to(CLI::App* sub);
+  void apply(SceneDocument& doc) const;
+};
+
+/// The option's canonical long name ("--frequency" for -f, --f and --frequency).
+std::string long_flag_name(const CLI::Option* opt);
+
+// ---- reports -------------------------------------------------------------------------
+
+/// "fold", "pitchfork", "period_doubling", "grazing", "grazing_impact", "other_branch_fold",
+/// "range_end", "none": BoundaryKind for scripts.
+const char* kind_code(ps::BoundaryKind kind) noexcept;
+/// Γω²/g (infinite at g = 0).
+double peak_acceleration_over_g(const ps::OrbitParams& params, double gamma);
+
+Json orbit_json(const ps::Orbit& orbit);
+Json multipliers_json(const ps::Multipliers& m, double period);
+Json window_end_json(const ps::WindowEnd& end, const ps::OrbitParams& params);
+Json interval_json(const ps::GammaInterval& interval, const ps::OrbitParams& params);
+
+/// "φ1 = 1.2, φ2 = 4.4 rad; V = -36.6, V_top = 25.5; T1 = 0.0102 (0.5105 T), T2 = ..."
+std::string orbit_text(const ps::Orbit& orbit, double period);
+/// "λ = 0.99+0i, 0.06+0i; |λ|max = 0.99; condition numbers 1.2, 1.2; τ1 = 2.1 (105 T)"
+std::string multipliers_text(const ps::Multipliers& m, double period);
+/// "0.0524713680063 ± 6.9e-18" (12 significant digits, the bound in two).
+std::string gamma_text(double gamma, double error);
+
+}  // namespace syncseg::tools

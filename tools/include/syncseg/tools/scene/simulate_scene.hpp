@@ -1,0 +1,110 @@
+#pragma once
+// The scene of `syncseg simulate`: the many-bead bilayer of the paper (edmd::Simulation),
+// its run (end time, independent seeds, checkpoints, invariant checks) and the observers
+// it asks for (snapshots, collision angles, plate phases, segregation). Defaults are the
+// paper's: 3136 beads, half A (ε 0.5) and half B (ε 0.8), L = 60, H = 0.5, Γ = 0.1,
+// f = 50, g = 980, ε_AA 0.5, ε_BB 0.8, ε_AB 0.7. `syncseg simulate --scene-keys` prints
+// the schema; data/scenes/fig4.toml, fig5.toml, fig6_*.toml are examples.
+//
+// The [pairs] table holds one key per pair of the scene's species ("AB = 0.7"), so the
+// schema depends on the species the scene names: simulate_scene_schema(species).
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "syncseg/edmd/observers/collision_angles.hpp"
+#include "syncseg/edmd/observers/segregation.hpp"
+#include "syncseg/edmd/params.hpp"
+#include "syncseg/tools/io/metadata.hpp"
+#include "syncseg/tools/scene/ps_scene.hpp"
+#include "syncseg/tools/scene/scene_document.hpp"
+
+namespace syncseg::tools {
+
+/// Events a run processes between looks at its progress line (and, in a sweep, at whether
+/// to give up): ~1 s at the simulator's rates, however long a chunk of simulated time is.
+inline constexpr std::uint64_t kEventsBetweenProgress = std::uint64_t(1) << 20;
+
+struct FigureRequestOptions {
+  bool enabled = true;
+  FigureOptions figure;
+};
+
+struct SnapshotRequest {
+  std::vector<double> times;
+  FigureRequestOptions figure;
+  std::int64_t columns = 0;  ///< panels per row of the figure (0: about sqrt(frames))
+};
+
+struct HistogramRequest {
+  int bins = 45;
+  double start = 0.0;
+  FigureRequestOptions figure;
+};
+
+struct SegregationRequest {
+  edmd::SegregationOptions options;
+  double fit_from = 1.0;  ///< L(t) is fitted over samples with t >= fit_from
+  FigureRequestOptions figure;
+};
+
+struct SimulateScene {
+  std::string name, description;
+  std::filesystem::path file;        ///< empty when run from flags and defaults
+  std::filesystem::path output_dir;  ///< out/<name> unless [output] dir says otherwise
+  edmd::SystemParams system;         ///< the first run's (seed = system.seed; run k uses seed + k)
+
+  double t_end = 90.0;
+  int runs = 1;
+  double checkpoint_interval = 4.5;   ///< resolved (0 in the scene: t_end / 20)
+  bool write_checkpoints = true;
+  bool keep_checkpoint = false;
+  std::filesystem::path checkpoint;   ///< resolved path
+  double invariant_interval = 9.0;    ///< resolved (0 in the scene: t_end / 10)
+  double invariant_tolerance = 1e-9;
+
+  std::optional<SnapshotRequest> snapshots;
+  std::optional<HistogramRequest> collision_angles;
+  std::optional<HistogramRequest> plate_phases;
+  std::optional<SegregationRequest> segregation;
+
+  /// Every key with its effective (resolved) value and unit, for output headers.
+  Metadata metadata;
+  /// What a checkpoint must match to be resumed: every value that shapes the run, one
+  /// "key = value" line each (output locations, figure looks and the description excluded).
+  std::string fingerprint;
+  /// Notes for stderr about what the reader resolved (e.g. snapshots beyond a --t-end).
+  std::vector<std::string> notes;
+
+  bool any_figure() const noexcept;
+  std::size_t species_count() const noexcept { return system.restitution.size(); }
+  const std::string& species_name(std::size_t s) const { return system.restitution.species[s]; }
+};
+
+/// The species a scene file names in its [species] table (sorted, as the reader lists
+/// them), or the default A, B when it names none (or there is no file).
+std::vector<std::string> scene_species(const std::filesystem::path& file);
+
+/// Simulate: a `syncseg simulate` scene. PhaseDiagram: the bilayer part of a
+/// `syncseg phase-diagram` scene: no [drive] (each point of the sweep sets it), a [verdict]
+/// table instead of [observe.*] (the segregation observer that each run always has), no
+/// checkpoint_interval (the sweep checkpoints between runs), an empty [observe] table for
+/// the sweep's own outputs, and t_end 20 by default.
+enum class SceneFlavour { Simulate, PhaseDiagram };
+
+/// The declared keys of a scene whose species are `species`.
+std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::string>& species,
+                                                       SceneFlavour flavour = SceneFlavour::Simulate);
+
+/// Read a checked document (doc.check(*simulate_scene_schema(...)) first). Physics and
+/// observer options are validated by edmd's validate(); errors are InputError at the key.
+/// PhaseDiagram: the drive is left at the paper's (the caller sets it per point and
+/// validates), `segregation` is always set (from [verdict]), and no derived drive values
+/// are added to the metadata.
+SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour = SceneFlavour::Simulate);
+
+}  // namespace syncseg::tools

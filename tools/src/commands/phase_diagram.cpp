@@ -1,0 +1,869 @@
+// `syncseg phase-diagram <scene> [--resume] [--jobs N]`: the paper's Fig. 7 by simulation.
+// The many-bead bilayer (edmd::Simulation) is run at every point (f, Γ) of a grid, `runs`
+// seeds each, and each run's segregated/mixed verdict (edmd::SegregationObserver against
+// random relabellings) is taken at its end. The verdicts are set against the predicted
+// regions (ps::window_map, unique period-1 level): where every species is in PS the
+// prediction is "segregated", where none is "mixed", and where only some are it is open
+// (the paper: beads A can drive B out of its bifurcation). Outputs: phase_diagram.csv (a
+// row per point), phase_diagram_runs.csv (a row per run) and, with [observe.figure], the
+// verdicts drawn over the predicted regions (stars segregated, triangles mixed).
+//
+// The runs are independent: `--jobs` runs them on several threads, and the results do
+// not depend on it (run k of every point uses seed system.seed + k). As runs finish the
+// sweep's checkpoint is rewritten (atomically, at most every 2 s, and at the end); it
+// holds the finished runs keyed by (f, Γ, k), so `--resume` after a kill, or after the
+// grid or the run count was changed, runs only what it does not hold.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <optional>
+#include <system_error>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/edmd/observers/segregation.hpp"
+#include "syncseg/edmd/simulation.hpp"
+#include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/io/gnuplot.hpp"
+#include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/ps_analysis/window_map.hpp"
+#include "syncseg/tools/scene/ps_scene.hpp"
+#include "syncseg/tools/figures/regions.hpp"
+#include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/scene/scene_document.hpp"
+#include "syncseg/tools/scene/scene_keys.hpp"
+#include "syncseg/tools/run/checkpoint.hpp"
+#include "syncseg/tools/scene/simulate_scene.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/cli/text.hpp"
+
+namespace syncseg::tools {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const std::vector<std::string> kOutputs = {"figure"};
+constexpr double kMaxGridValues = 10000;  // per axis: more is a typo (each point is a simulation)
+constexpr std::int64_t kMaxJobs = 256;
+// The checkpoint's own format (inside write_checkpoint_file's frame).
+constexpr std::uint32_t kSweepCheckpointFormat = 1;
+// Relative distance below t_end within which a chunk's end is t_end (a few ulps, far less
+// than any chunk: at most 10^6 invariant checks or 50 ticks per run).
+constexpr double kEndSnap = 1e-12;
+// Runs in one sweep: more is a typo (points x runs, each a simulation).
+constexpr double kMaxSweepRuns = 1e6;
+// Seconds between checkpoint writes: each holds every finished run, so writing after every
+// run would cost O(runs^2) for a long sweep of short runs.
+constexpr double kCheckpointSeconds = 2.0;
+
+// The paper's Fig. 7 axes, coarsely: f from 20 to 100, Γ from 0.05 to 0.3.
+const std::vector<double> kDefaultFrequencies = {20, 30, 50, 70, 100};
+const std::vector<double> kDefaultAmplitudes = {0.05, 0.1, 0.15, 0.2, 0.25, 0.3};
+
+std::shared_ptr<const TableSpec> phase_diagram_schema(const std::vector<std::string>& species) {
+  TableSpec root = *simulate_scene_schema(species, SceneFlavour::PhaseDiagram);
+  TableSpec grid = table_spec(
+      "grid", "the points (f, Gamma) simulated: every frequency with every amplitude",
+      {
+          number_list_key("frequencies", kDefaultFrequencies, Range::greater_than(0), "1/time unit",
+                          "plate frequencies f (sorted, duplicates dropped)"),
+          number_list_key("amplitudes", kDefaultAmplitudes, Range::at_least(0), "bead diameters",
+                          "plate amplitudes Gamma (sorted, duplicates dropped)"),
+      });
+  TableSpec window = ps_window_table();
+  window.help = "the predicted regions' window search (ps::WindowOptions), per species at each frequency";
+  TableSpec figure = table_spec("figure",
+                                "a PNG like the paper's Fig. 7: the verdicts (stars segregated, triangles mixed, "
+                                "circles split between runs) over the predicted PS regions in the Gamma-f plane",
+                                figure_keys(1100, 800), true);
+  figure.keys.push_back(integer_key("gamma_grid", 240, Range::between(10, 10000), "",
+                                    "Gamma cells per frequency for the shading (ps::classify at each centre)"));
+  figure.keys.push_back(number_key("gamma_max", 0.0, Range::at_least(0), "bead diameters",
+                                   "top of the Gamma axis; 0 for 1.15 x the largest amplitude simulated"));
+  figure.keys.push_back(integer_key("frequencies", 30, Range::between(2, 10000), "",
+                                    "frequencies (log-spaced over the grid's, and the grid's own) of the shading"));
+  for (auto& t : root.tables)
+    if (t.name == "observe") t.tables.push_back(figure);
+  // [grid] and [window] before [observe], [output].
+  auto at = std::find_if(root.tables.begin(), root.tables.end(), [](const TableSpec& t) { return t.name == "verdict"; });
+  at = root.tables.insert(at + 1, grid);
+  root.tables.insert(at + 1, window);
+  return std::make_shared<const TableSpec>(std::move(root));
+}
+
+struct PhaseFlags {
+  std::string scene, out;
+  bool resume = false, keep_checkpoint = false, no_figures = false, quiet = false, scene_keys = false;
+  double t_end = 0;
+  std::int64_t runs = 0, seed = 0, beads = 0, jobs = 0;
+  std::vector<double> frequencies, amplitudes;
+  std::vector<std::string> observe;
+  CLI::Option *t_end_opt{}, *runs_opt{}, *seed_opt{}, *beads_opt{}, *out_opt{}, *keep_opt{}, *f_opt{}, *gamma_opt{};
+};
+
+void apply_flags(SceneDocument& doc, const PhaseFlags& f) {
+  auto set = [&](CLI::Option* opt, const char* path, auto value) {
+    if (opt->count() > 0) doc.set(path, value, long_flag_name(opt));
+  };
+  set(f.t_end_opt, "run.t_end", f.t_end);
+  set(f.runs_opt, "run.runs", f.runs);
+  set(f.seed_opt, "system.seed", f.seed);
+  set(f.beads_opt, "system.beads", f.beads);
+  set(f.f_opt, "grid.frequencies", f.frequencies);
+  set(f.gamma_opt, "grid.amplitudes", f.amplitudes);
+  if (f.out_opt->count() > 0) doc.set("output.dir", f.out, long_flag_name(f.out_opt));
+  if (f.keep_opt->count() > 0) doc.set("run.keep_checkpoint", true, long_flag_name(f.keep_opt));
+  apply_observe(doc, f.observe, kOutputs);
+}
+
+// ---- the sweep's tasks and their results -----------------------------------------------
+
+struct Task {
+  double frequency = 0.0, amplitude = 0.0;
+  std::uint32_t run = 0;  ///< 0-based; seed = system.seed + run
+  auto key() const { return std::make_tuple(frequency, amplitude, run); }
+};
+
+struct RunResult {
+  double frequency = 0.0, amplitude = 0.0;
+  std::uint32_t run = 0;
+  std::uint64_t seed = 0;
+  double time = 0.0;  ///< the run's end
+  double verdict_time = kNaN;  ///< of the sample the verdict is taken from (t_end)
+  double statistic = kNaN, relabelled_mean = kNaN, length = kNaN;
+  edmd::Verdict verdict;
+  std::int64_t events = 0, collisions = 0, tc_interventions = 0, checks_passed = 0;
+  double max_overlap = 0.0, max_penetration = 0.0;
+  double wall_seconds = 0.0;
+  auto key() const { return std::make_tuple(frequency, amplitude, run); }
+};
+
+void put_result(BinaryWriter& w, const RunResult& r) {
+  w.put(r.frequency);
+  w.put(r.amplitude);
+  w.put(r.run);
+  w.put(r.seed);
+  w.put(r.time);
+  w.put(r.verdict_time);
+  w.put(r.statistic);
+  w.put(r.relabelled_mean);
+  w.put(r.length);
+  w.put(std::uint8_t(r.verdict.segregated));
+  w.put(r.verdict.ratio);
+  w.put(r.verdict.p_value);
+  w.put(r.verdict.confidence);
+  w.put(r.events);
+  w.put(r.collisions);
+  w.put(r.tc_interventions);
+  w.put(r.checks_passed);
+  w.put(r.max_overlap);
+  w.put(r.max_penetration);
+  w.put(r.wall_seconds);
+}
+
+RunResult get_result(BinaryReader& in) {
+  RunResult r;
+  r.frequency = in.get<double>();
+  r.amplitude = in.get<double>();
+  r.run = in.get<std::uint32_t>();
+  r.seed = in.get<std::uint64_t>();
+  r.time = in.get<double>();
+  r.verdict_time = in.get<double>();
+  r.statistic = in.get<double>();
+  r.relabelled_mean = in.get<double>();
+  r.length = in.get<double>();
+  r.verdict.segregated = in.get<std::uint8_t>() != 0;
+  r.verdict.ratio = in.get<double>();
+  r.verdict.p_value = in.get<double>();
+  r.verdict.confidence = in.get<double>();
+  r.events = in.get<std::int64_t>();
+  r.collisions = in.get<std::int64_t>();
+  r.tc_interventions = in.get<std::int64_t>();
+  r.checks_passed = in.get<std::int64_t>();
+  r.max_overlap = in.get<double>();
+  r.max_penetration = in.get<double>();
+  r.wall_seconds = in.get<double>();
+  return r;
+}
+
+// What a finished run depends on besides (f, Γ, k): the program's version and every value
+// that shapes a run (the grid, the run count, outputs and the prediction's search excluded).
+std::string run_fingerprint(const SimulateScene& scene) {
+  // The program's version too: another build's runs are not mixed into this one's tables.
+  std::string out = "program.version = " + program_version() + "\n";
+  for (const auto& line : split(scene.fingerprint, '\n')) {
+    if (line.empty()) continue;
+    const std::string key = line.substr(0, line.find(" = "));
+    if (key.rfind("grid.", 0) == 0 || key.rfind("window.", 0) == 0 || key.rfind("observe.", 0) == 0 ||
+        key == "run.runs")
+      continue;
+    out += line + "\n";
+  }
+  return out;
+}
+
+using Results = std::map<std::tuple<double, double, std::uint32_t>, RunResult>;  // by (f, Γ, run)
+
+std::string checkpoint_payload(const std::string& fingerprint, const Results& results) {
+  BinaryWriter w;
+  w.put(kSweepCheckpointFormat);
+  w.put_string(fingerprint);
+  w.put(std::uint64_t(results.size()));
+  for (const auto& [key, r] : results) put_result(w, r);
+  return w.take();
+}
+
+Results restore(const std::string& fingerprint, const std::string& payload, const fs::path& path) {
+  BinaryReader in(payload);
+  try {
+    if (in.get<std::uint32_t>() != kSweepCheckpointFormat) throw std::runtime_error("not a phase-diagram checkpoint");
+    const std::string saved = in.get_string();
+    if (saved != fingerprint)
+      throw InputError(fmt::format("{}: the checkpoint was written for other runs ({}); refusing to resume: run "
+                                   "without --resume to start afresh",
+                                   path.string(), fingerprint_difference(saved, fingerprint)));
+    const auto n = in.get<std::uint64_t>();
+    if (n > (std::uint64_t(1) << 32)) throw std::runtime_error("corrupt run count");
+    Results results;
+    for (std::uint64_t k = 0; k < n; ++k) {
+      RunResult r = get_result(in);
+      results.emplace(r.key(), r);
+    }
+    if (!in.done()) throw std::runtime_error("trailing data");
+    return results;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: not a usable phase-diagram checkpoint ({}); run without --resume to start afresh",
+                                 path.string(), e.what()));
+  }
+}
+
+// One run of one point: the scene's bilayer at (f, Γ), seed system.seed + k, to t_end,
+// invariant checks on the scene's grid and at the end; `advance` is told the simulated
+// time done since its last call (for the progress line); nothing when `stop` was raised
+// before the end (abandoned). Pure of I/O: safe on any thread.
+std::optional<RunResult> run_task(const SimulateScene& scene, const Task& task,
+                                  const std::function<void(double)>& advance, const std::atomic<bool>& stop) {
+  const auto t0 = Clock::now();
+  edmd::SystemParams p = scene.system;
+  p.drive.amplitude = task.amplitude;
+  p.drive.frequency = task.frequency;
+  p.seed += task.run;
+  edmd::Simulation sim(p);
+  edmd::SegregationObserver seg(p, scene.segregation->options);
+  sim.add_observer(&seg);
+  RunResult r;
+  r.frequency = task.frequency;
+  r.amplitude = task.amplitude;
+  r.run = task.run;
+  r.seed = p.seed;
+  const auto where = [&] {
+    return fmt::format("f = {}, Γ = {}, run {} (seed {})", format_number(task.frequency), format_number(task.amplitude),
+                       task.run + 1, p.seed);
+  };
+  auto check = [&] {
+    const edmd::InvariantReport report = sim.check_invariants(scene.invariant_tolerance);
+    r.max_overlap = std::max(r.max_overlap, report.max_overlap);
+    r.max_penetration = std::max(r.max_penetration, report.max_plate_penetration);
+    if (!report.ok())
+      throw RunError(fmt::format("invariant check failed at {}, t = {} (tolerance {}): {}", where(),
+                                 format_number(sim.time()), format_number(scene.invariant_tolerance), report.report()));
+    ++r.checks_passed;
+  };
+  // Chunks end at invariant checks and progress ticks, each on a fixed grid of simulated
+  // time (indices advanced, not times: run_until(t) may end a rounding below t).
+  const double tick = scene.t_end / 50.0;
+  std::uint64_t next_check = 1, next_tick = 1;
+  double reported = 0.0;
+  bool checked_at_end = false;
+  while (sim.time() < scene.t_end && !stop.load(std::memory_order_relaxed)) {
+    // A grid time within a rounding of t_end is t_end: the verdict's sample must fall in the
+    // last chunk, at t_end itself (k * (t_end / n) can come out an ulp short of it).
+    const auto on_grid = [&](double t) { return t >= scene.t_end * (1.0 - kEndSnap) ? scene.t_end : t; };
+    const double t_check = on_grid(double(next_check) * scene.invariant_interval);
+    const double t_tick = on_grid(double(next_tick) * tick);
+    const double target = std::min({scene.t_end, t_check, t_tick});
+    edmd::RunStatus status;
+    while ((status = sim.run_until(target, kEventsBetweenProgress)) == edmd::RunStatus::Paused) {
+      if (stop.load(std::memory_order_relaxed)) return std::nullopt;  // abandoned mid-chunk
+      advance(sim.time() - reported);
+      reported = sim.time();
+    }
+    if (status != edmd::RunStatus::Completed)
+      throw RunError(fmt::format("{} stopped at t = {}: {}", where(), format_number(sim.time()), sim.report()));
+    if (target == t_check) {
+      ++next_check;
+      check();
+      checked_at_end = target >= scene.t_end;
+    }
+    if (target == t_tick) ++next_tick;
+    advance(target - reported);
+    reported = target;
+    if (target >= scene.t_end) break;
+  }
+  if (sim.time() < scene.t_end && stop.load(std::memory_order_relaxed)) return std::nullopt;  // abandoned
+  if (!checked_at_end) check();
+  if (sim.counters().contact_failures > 0)
+    throw RunError(fmt::format("{}: {} contact-solver failures", where(), sim.counters().contact_failures));
+  r.time = sim.time();
+  if (seg.samples().empty() || seg.samples().back().time != scene.t_end)
+    throw RunError(fmt::format("{}: internal error: no segregation sample at t_end = {}", where(),
+                               format_number(scene.t_end)));
+  {
+    const auto& last = seg.samples().back();
+    r.verdict_time = last.time;
+    r.statistic = last.statistic;
+    r.relabelled_mean = last.relabelled_mean;
+    r.length = last.length;
+  }
+  r.verdict = seg.verdict();
+  const edmd::Counters& c = sim.counters();
+  r.events = c.events();
+  r.collisions = c.collisions();
+  r.tc_interventions = c.tc_pair + c.tc_plate;
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+// ---- points: runs pooled, against the prediction -----------------------------------------
+
+enum class Expected { Segregated, Mixed, Open };
+
+Expected expected_of(ps::Region r) {
+  switch (r) {
+    case ps::Region::AllPS: return Expected::Segregated;
+    case ps::Region::None: return Expected::Mixed;
+    default: return Expected::Open;
+  }
+}
+
+// The region in words and as a CSV code, with the species' names.
+std::string region_text(ps::Region r, const std::vector<std::string>& species) {
+  const bool two = species.size() == 2;
+  switch (r) {
+    case ps::Region::AllPS: return two ? fmt::format("{} and {} in PS", species[0], species[1]) : "all species in PS";
+    case ps::Region::FirstOnly: return fmt::format("only {} in PS", species[0]);
+    case ps::Region::OtherOnly: return two ? fmt::format("only {} in PS", species[1]) : "only other species in PS";
+    case ps::Region::None: return "none in PS";
+  }
+  return "?";
+}
+
+std::string region_code(ps::Region r, const std::vector<std::string>& species) {
+  switch (r) {
+    case ps::Region::AllPS: return "all";
+    case ps::Region::FirstOnly: return "only_" + species[0];
+    case ps::Region::OtherOnly: return species.size() == 2 ? "only_" + species[1] : "others_only";
+    case ps::Region::None: return "none";
+  }
+  return "?";
+}
+
+struct Point {
+  double frequency = 0.0, amplitude = 0.0, accel_over_g = 0.0;
+  std::vector<const RunResult*> runs;
+  int segregated_runs = 0;
+  double ratio_mean = 0.0, ratio_error = kNaN, p_min = 1.0, p_max = 0.0;
+  ps::Region region = ps::Region::None;
+  std::string verdict() const {
+    if (segregated_runs == int(runs.size())) return "segregated";
+    if (segregated_runs == 0) return "mixed";
+    return "split";
+  }
+  Expected expected() const { return expected_of(region); }
+  /// "yes", "no", or "" where the prediction leaves it open.
+  std::string agrees() const {
+    const std::string v = verdict();
+    switch (expected()) {
+      case Expected::Segregated: return v == "segregated" ? "yes" : "no";
+      case Expected::Mixed: return v == "mixed" ? "yes" : "no";
+      case Expected::Open: return "";
+    }
+    return "";
+  }
+};
+
+const char* expected_text(Expected e) {
+  switch (e) {
+    case Expected::Segregated: return "segregated";
+    case Expected::Mixed: return "mixed";
+    case Expected::Open: return "open";
+  }
+  return "?";
+}
+
+std::vector<Point> make_points(const std::vector<double>& frequencies, const std::vector<double>& amplitudes,
+                               int runs, const Results& results,
+                               const ps::WindowMap& map, double gravity) {
+  std::vector<Point> points;
+  for (const double f : frequencies) {
+    const auto mp = std::find_if(map.points.begin(), map.points.end(), [&](const auto& m) { return m.axis_value == f; });
+    for (const double a : amplitudes) {
+      Point pt;
+      pt.frequency = f;
+      pt.amplitude = a;
+      const double omega = 2.0 * std::numbers::pi * f;
+      pt.accel_over_g = gravity > 0.0 ? a * omega * omega / gravity : std::numeric_limits<double>::infinity();
+      for (int k = 0; k < runs; ++k) pt.runs.push_back(&results.at({f, a, std::uint32_t(k)}));
+      double sum = 0.0, sum2 = 0.0;
+      for (const auto* r : pt.runs) {
+        pt.segregated_runs += r->verdict.segregated ? 1 : 0;
+        sum += r->verdict.ratio;
+        sum2 += r->verdict.ratio * r->verdict.ratio;
+        pt.p_min = std::min(pt.p_min, r->verdict.p_value);
+        pt.p_max = std::max(pt.p_max, r->verdict.p_value);
+      }
+      const double n = double(runs);
+      pt.ratio_mean = sum / n;
+      if (runs > 1) pt.ratio_error = std::sqrt(std::max(0.0, (sum2 - n * pt.ratio_mean * pt.ratio_mean) / (n - 1)) / n);
+      if (mp == map.points.end()) throw std::logic_error("phase-diagram: no window map point at a grid frequency");
+      pt.region = ps::classify(*mp, a);
+      points.push_back(pt);
+    }
+  }
+  return points;
+}
+
+// ---- outputs -------------------------------------------------------------------------
+
+void write_points_csv(const fs::path& path, Metadata metadata, const std::vector<Point>& points,
+                      const std::vector<std::string>& species) {
+  metadata.push_back(
+      {"columns",
+       fmt::format("f, gamma: the point; gamma_omega2_over_g: peak plate acceleration over g; runs; segregated_runs: "
+                   "runs whose verdict is segregated; verdict: segregated (every run), mixed (none) or split; "
+                   "ratio_mean, ratio_error: S/S_relabelled over the runs (standard error, nan for one run); p_min, "
+                   "p_max: the runs' p-values against random relabellings; predicted_region (unique period-1 level, "
+                   "ps::classify): all (every species in PS), only_<species> (only that one), others_only (three or more "
+                   "species: {} not in PS, some other in PS), none; expected: segregated (all), mixed (none) or open; agrees: "
+                   "yes/no, empty where open",
+                   species.front()),
+       ""});
+  CsvWriter csv(path, metadata,
+                {"f", "gamma", "gamma_omega2_over_g", "runs", "segregated_runs", "verdict", "ratio_mean", "ratio_error",
+                 "p_min", "p_max", "predicted_region", "expected", "agrees"});
+  for (const auto& p : points)
+    csv.row(p.frequency, p.amplitude, p.accel_over_g, std::int64_t(p.runs.size()), std::int64_t(p.segregated_runs),
+            p.verdict(), p.ratio_mean, p.ratio_error, p.p_min, p.p_max, region_code(p.region, species),
+            std::string(expected_text(p.expected())), p.agrees());
+  csv.close();
+}
+
+void write_runs_csv(const fs::path& path, Metadata metadata, const std::vector<Point>& points) {
+  metadata.push_back({"columns",
+                      "f, gamma, run (1-based), seed; t_end: the run's end; verdict_time: the time of the sample the "
+                      "verdict is taken from (t_end); S, S_relabelled_mean: the segregation statistic and its mean "
+                      "over random relabellings there; ratio = S/S_relabelled_mean; "
+                      "p_value, confidence = 1 - p; segregated: the verdict (1/0); L: the characteristic length "
+                      "(bead diameters); events, collisions (pair + plate), tc_interventions (collisions made "
+                      "elastic by the TC model), invariant_checks passed, max_overlap, max_plate_penetration",
+                      ""});
+  CsvWriter csv(path, metadata,
+                {"f", "gamma", "run", "seed", "t_end", "verdict_time", "S", "S_relabelled_mean", "ratio", "p_value", "confidence",
+                 "segregated", "L", "events", "collisions", "tc_interventions", "invariant_checks", "max_overlap",
+                 "max_plate_penetration"});
+  for (const auto& p : points)
+    for (const auto* r : p.runs)
+      csv.row(r->frequency, r->amplitude, std::int64_t(r->run + 1), std::int64_t(r->seed), r->time, r->verdict_time, r->statistic,
+              r->relabelled_mean, r->verdict.ratio, r->verdict.p_value, r->verdict.confidence,
+              std::int64_t(r->verdict.segregated), r->length, r->events, r->collisions, r->tc_interventions,
+              r->checks_passed, r->max_overlap, r->max_penetration);
+  csv.close();
+}
+
+std::string figure_script(const FigureOptions& fig, const SceneDocument& doc, const SimulateScene& scene,
+                          const ps::WindowMap& map, const std::vector<Point>& points, double top) {
+  const auto& p = scene.system;
+  std::vector<std::string> names, labels;
+  for (std::size_t s = 0; s < scene.species_count(); ++s) {
+    names.push_back(scene.species_name(s));
+    labels.push_back(fmt::format("{} (ε = {})", scene.species_name(s), format_number(p.restitution.plate[s])));
+  }
+  RegionsPlot plot;
+  plot.comment = "syncseg phase-diagram figure: simulated verdicts over the predicted PS regions (paper Fig. 7).";
+  plot.output_name = "phase_diagram.png";
+  plot.title = fmt::format("{}: {} beads of {}, L = {}, H = {}; verdict at t = {}{}", scene.name, p.total(),
+                           join(labels), format_number(p.box), format_number(p.room), format_number(scene.t_end),
+                           scene.runs > 1 ? fmt::format(", {} runs", scene.runs) : "");
+  plot.axis_label = "f (1/time unit)";
+  plot.log_scale = true;
+  plot.gamma_grid = doc.integer("observe.figure.gamma_grid");
+  plot.gamma_max = top;
+  std::string data = "$verdicts << EOD\n";
+  for (const auto& pt : points)
+    data += fmt::format("{} {} {}\n", format_number(pt.frequency), format_number(pt.amplitude), pt.verdict());
+  data += "EOD\n";
+  plot.overlay_data = data;
+  std::vector<std::string> tics;  // the simulated frequencies (a log axis would label only the decades)
+  for (const auto& pt : points)
+    if (tics.empty() || tics.back() != format_number(pt.frequency)) tics.push_back(format_number(pt.frequency));
+  plot.settings = fmt::format("set xtics ({})\n", join(tics, ", "));
+  // Each kind drawn twice, a larger black mark under a coloured one, to show on any shade.
+  auto marks = [&](const std::string& kind, int type, double size, const char* colour, const std::string& title) {
+    const std::string using_ =
+        fmt::format("$verdicts using 1:(strcol(3) eq '{}' ? $2 : NaN)", kind);
+    plot.overlay_clauses.push_back(fmt::format("{} with points pt {} ps {} lw 4 lc rgb '#000000' notitle", using_, type,
+                                               format_number(size)));
+    plot.overlay_clauses.push_back(fmt::format("{} with points pt {} ps {} lw 2 lc rgb '{}' title {}", using_, type,
+                                               format_number(size), colour, gnuplot_string(title)));
+  };
+  marks("segregated", 3, 2.6, "#ffb000", "simulated: segregated");
+  marks("mixed", 8, 2.2, "#3399ff", "simulated: mixed");
+  marks("split", 6, 2.2, "#ff66cc", "simulated: split between runs");
+  return regions_figure_script(fig, plot, map, names);
+}
+
+// ---- the subcommand ------------------------------------------------------------------
+
+std::vector<double> grid_values(const SceneDocument& doc, const char* key) {
+  std::vector<double> v = doc.numbers(key);
+  if (v.empty()) doc.fail(key, fmt::format("key '{}' is empty: give at least one value", key));
+  if (double(v.size()) > kMaxGridValues)
+    doc.fail_out_of_range(key, fmt::format("{} values", v.size()), fmt::format("at most {}", format_number(kMaxGridValues)));
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
+  const std::vector<std::string> species = scene_species(flags.scene);
+  const auto schema = phase_diagram_schema(species);
+  if (flags.scene_keys) {
+    std::cout << format_schema(*schema);
+    return;
+  }
+  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
+  doc.check(*schema);
+  apply_flags(doc, flags);
+  doc.check(*schema);
+  const SimulateScene scene = read_simulate_scene(doc, SceneFlavour::PhaseDiagram);
+  std::vector<std::string> names;  // in the scene's order: the prediction's first species is names[0]
+  for (std::size_t s = 0; s < scene.species_count(); ++s) names.push_back(scene.species_name(s));
+  const std::vector<double> frequencies = grid_values(doc, "grid.frequencies");
+  const std::vector<double> amplitudes = grid_values(doc, "grid.amplitudes");
+  // Every point must make a valid bilayer; an error names the list element as written.
+  const std::vector<double> given_f = doc.numbers("grid.frequencies"), given_a = doc.numbers("grid.amplitudes");
+  for (std::size_t i = 0; i < given_f.size(); ++i)
+    for (std::size_t j = 0; j < given_a.size(); ++j) {
+      edmd::SystemParams p = scene.system;
+      p.drive.frequency = given_f[i];
+      p.drive.amplitude = given_a[j];
+      doc.validate_with([&] { p.validate(); }, {{"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
+                                                {"drive.amplitude", fmt::format("grid.amplitudes[{}]", j)}});
+    }
+  if (flags.jobs < 0 || flags.jobs > kMaxJobs)
+    throw InputError(fmt::format("--jobs: {} is out of range: allowed 0 (every core) to {}", flags.jobs, kMaxJobs));
+  const double sweep_runs = double(frequencies.size()) * double(amplitudes.size()) * double(scene.runs);
+  if (sweep_runs > kMaxSweepRuns)
+    doc.fail("run.runs", fmt::format("{} frequencies x {} amplitudes x {} runs = {:.3g} runs: allowed at most {:.3g} "
+                                     "in one sweep",
+                                     frequencies.size(), amplitudes.size(), scene.runs, sweep_runs, kMaxSweepRuns));
+
+  // The prediction: the windows of every species at the grid's frequencies (and, for the
+  // figure's shading, at log-spaced ones across them).
+  ps::OrbitParams base;
+  base.room = scene.system.room;
+  base.gravity = scene.system.gravity;
+  base.frequency = frequencies.front();
+  std::vector<ps::SpeciesSpec> spec;
+  for (std::size_t s = 0; s < scene.species_count(); ++s)
+    spec.push_back({scene.species_name(s), scene.system.restitution.plate[s]});
+  // The prediction's parameters at every grid frequency (the analytic solver has its own
+  // limits, e.g. ε < 1); an error names the list element as written.
+  for (const auto& s : spec)
+    for (std::size_t i = 0; i < given_f.size(); ++i) {
+      ps::OrbitParams p = base;
+      p.restitution = s.restitution;
+      p.frequency = given_f[i];
+      doc.validate_with([&] { p.validate(); }, {{"gap.H", "system.H"}, {"gravity", "system.gravity"},
+                                                {"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
+                                                {"restitution", "species." + s.name + ".restitution"}});
+    }
+  const ps::WindowOptions window_options = read_window_options(doc);
+  // The windows are searched in [gamma_low, gamma_high] only: a grid amplitude outside would
+  // be classified against clipped windows. Γ = 0 (no drive, no PS) is exact.
+  for (std::size_t j = 0; j < given_a.size(); ++j) {
+    const double a = given_a[j];
+    if (a != 0.0 && (a < window_options.gamma_low || a > window_options.gamma_high))
+      doc.fail_out_of_range(fmt::format("grid.amplitudes[{}]", j), format_number(a),
+                            fmt::format("0 or within the predicted windows' search range [window.gamma_low, "
+                                        "window.gamma_high] = [{}, {}]",
+                                        format_number(window_options.gamma_low),
+                                        format_number(window_options.gamma_high)));
+  }
+  const bool figure = doc.has("observe.figure") && !flags.no_figures;
+  std::optional<fs::path> gnuplot;
+  if (figure) gnuplot = require_gnuplot(doc, "observe.figure");
+  std::vector<double> map_axis = frequencies;
+  if (figure) {
+    const auto n = doc.integer("observe.figure.frequencies");
+    const double lo = frequencies.front() / 1.25, hi = frequencies.back() * 1.25;
+    for (std::int64_t k = 0; k < n; ++k) {
+      // Only for the looks: a shading frequency the solver refuses is left out.
+      const double f = std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * double(k) / double(n - 1));
+      bool valid = true;
+      for (const auto& sp : spec) {
+        ps::OrbitParams p = base;
+        p.restitution = sp.restitution;
+        p.frequency = f;
+        try {
+          p.validate();
+        } catch (const std::exception&) {
+          valid = false;
+        }
+      }
+      if (valid) map_axis.push_back(f);
+    }
+    std::sort(map_axis.begin(), map_axis.end());
+    map_axis.erase(std::unique(map_axis.begin(), map_axis.end()), map_axis.end());
+  }
+
+  if (figure) {
+    const double gamma_max = doc.number("observe.figure.gamma_max");
+    if (gamma_max > 0.0 && gamma_max < amplitudes.back())
+      doc.fail_out_of_range("observe.figure.gamma_max", format_number(gamma_max),
+                            fmt::format("0 (automatic) or >= the largest grid amplitude, {}",
+                                        format_number(amplitudes.back())));
+  }
+  for (const auto& note : scene.notes) std::cerr << note << "\n";  // every check has passed
+
+  // First (about a second): a bad window search fails before the runs, not after them.
+  const auto tp = Clock::now();
+  const ps::WindowMap map = ps::window_map(base, spec, ps::MapAxis::Frequency, map_axis, window_options);
+  const double predict_seconds = std::chrono::duration<double>(Clock::now() - tp).count();
+
+  // The runs: those the checkpoint holds (with --resume), then the rest.
+  const std::string fingerprint = run_fingerprint(scene);
+  Results results;  // every finished run, this grid's and (from the checkpoint) others'
+  if (flags.resume) {
+    results =
+        restore(fingerprint, read_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram), scene.checkpoint);
+  } else {
+    if (scene.write_checkpoints)
+      note_checkpoint_replaced(scene.checkpoint, CheckpointKind::PhaseDiagram, "use --resume to reuse its runs");
+  }
+  std::vector<Task> todo;
+  std::size_t reused = 0;
+  for (const double f : frequencies)
+    for (const double a : amplitudes)
+      for (int k = 0; k < scene.runs; ++k) {
+        const Task t{f, a, std::uint32_t(k)};
+        if (results.count(t.key())) ++reused;
+        else todo.push_back(t);
+      }
+  const std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t jobs = std::max<std::size_t>(
+      1, std::min<std::size_t>(flags.jobs > 0 ? std::size_t(flags.jobs) : hardware, todo.size()));
+  if (reused > 0)
+    std::cerr << fmt::format("resumed: {} of {} runs from {}\n", reused, reused + todo.size(), scene.checkpoint.string());
+
+  const auto t0 = Clock::now();
+  std::mutex mutex;  // guards results, the progress line, the checkpoint and `failure`
+  Progress progress(fmt::format("phase-diagram {}", scene.name), double(todo.size()) * scene.t_end,
+                    "simulated time units", ProgressOptions{.quiet = flags.quiet});
+  double done = 0.0;
+  std::exception_ptr failure;
+  std::atomic<bool> stop{false};
+  std::atomic<std::size_t> next{0};
+  std::int64_t checkpoints_written = 0;
+  // The checkpoint holds every finished run and is rewritten whole: at most every
+  // kCheckpointSeconds (a kill loses at most the runs of that long), and at the end.
+  Clock::time_point last_write{};
+  bool unwritten = false;
+  auto write_checkpoint = [&] {  // with `mutex` held
+    write_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram, checkpoint_payload(fingerprint, results));
+    ++checkpoints_written;
+    last_write = Clock::now();
+    unwritten = false;
+  };
+  auto worker = [&] {
+    while (!stop.load()) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      try {
+        const std::optional<RunResult> r = run_task(scene, todo[i], [&](double dt) {
+          const std::lock_guard lock(mutex);
+          done += dt;
+          progress.update(done);
+        }, stop);
+        if (!r) return;  // abandoned: another run failed
+        const std::lock_guard lock(mutex);
+        results.emplace(r->key(), *r);
+        unwritten = true;
+        if (scene.write_checkpoints && Clock::now() - last_write >= std::chrono::duration<double>(kCheckpointSeconds))
+          write_checkpoint();
+      } catch (...) {
+        const std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+        stop = true;
+        return;
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> threads;
+    for (std::size_t k = 1; k < jobs; ++k) {
+      try {
+        threads.emplace_back(worker);
+      } catch (const std::system_error& e) {  // the system refuses more threads: go on with those started
+        std::cerr << fmt::format("note: --jobs: only {} of {} threads could be started ({})\n", k, jobs, e.what());
+        break;
+      }
+    }
+    worker();
+  }
+  progress.finish();
+  if (unwritten && scene.write_checkpoints) {
+    try {
+      write_checkpoint();  // the runs finished since the last write (also when one failed)
+    } catch (...) {
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+
+  const std::vector<Point> points = make_points(frequencies, amplitudes, scene.runs, results, map, scene.system.gravity);
+
+  // Outputs, all or nothing.
+  Metadata metadata = run_metadata(invocation, scene.file.string());
+  for (const auto& m : scene.metadata) {
+    metadata.push_back(m);
+    if (m.key == "observe.figure" && flags.no_figures) metadata.back().value = "off (--no-figures)";
+  }
+  metadata.push_back({"prediction.level", "unique period-1 (ps::classify)", ""});
+  metadata.push_back({"prediction.max_error", fmt::format("{:.3g}", map.max_error), "bead diameters"});
+  OutputBatch batch(scene.output_dir);
+  batch.track_as("phase-diagram " + scene.name);
+  write_points_csv(batch.stage("phase_diagram.csv"), metadata, points, names);
+  write_runs_csv(batch.stage("phase_diagram_runs.csv"), metadata, points);
+  if (figure) {
+    const FigureOptions fig = read_figure_options(doc, "observe.figure");
+    const double key_top = doc.number("observe.figure.gamma_max");
+    const double top = key_top > 0.0 ? key_top : 1.15 * amplitudes.back() + (amplitudes.back() == 0.0 ? 0.1 : 0.0);
+    render_figure(batch, *gnuplot, "phase_diagram", figure_script(fig, doc, scene, map, points, top), fig.keep_script);
+  }
+  const auto written = batch.commit();
+  std::error_code ec;
+  // Removed only when asked (run.keep_checkpoint = false) and only if it is this sweep's
+  // (with run.checkpoints = false a checkpoint found there is someone else's).
+  if (!scene.keep_checkpoint && scene.write_checkpoints) fs::remove(scene.checkpoint, ec);
+  remove_checkpoint_temporaries(scene.checkpoint);
+
+  // Summary.
+  const auto& p = scene.system;
+  fmt::print("{}: bilayer of {} beads, L = {}, H = {}, g = {}; {} frequencies x {} amplitudes, {} run{} each to t = {} "
+             "(seed {}{})\n",
+             scene.name, p.total(), format_number(p.box), format_number(p.room), format_number(p.gravity),
+             frequencies.size(), amplitudes.size(), scene.runs, scene.runs == 1 ? "" : "s", format_number(scene.t_end),
+             p.seed, scene.runs == 1 ? "" : fmt::format("..{}", p.seed + std::uint64_t(scene.runs - 1)));
+  fmt::print("  {:>8} {:>8} {:>8}  {:<28} {:<10} {:>16}  {}\n", "f", "Γ", "Γω²/g", "predicted (unique period-1)",
+             "simulated", "S/S_relabelled", "agrees");
+  int agree = 0, definite = 0, open_segregated = 0, open = 0, below_g = 0, below_g_disagree = 0;
+  for (const auto& pt : points) {
+    const std::string ratio = scene.runs > 1 ? fmt::format("{:.3g} ± {:.2g}", pt.ratio_mean, pt.ratio_error)
+                                             : fmt::format("{:.3g}", pt.ratio_mean);
+    std::string verdict = pt.verdict();
+    if (verdict == "split") verdict = fmt::format("split {}/{}", pt.segregated_runs, pt.runs.size());
+    const std::string agrees = pt.agrees();
+    fmt::print("  {:>8} {:>8} {:>8.3g}  {:<28} {:<10} {:>16}  {}\n", format_number(pt.frequency),
+               format_number(pt.amplitude), pt.accel_over_g, region_text(pt.region, names), verdict, ratio,
+               agrees.empty() ? "(open)" : agrees);
+    if (agrees.empty()) {
+      ++open;
+      open_segregated += pt.verdict() == "segregated" ? 1 : 0;
+    } else {
+      ++definite;
+      agree += agrees == "yes" ? 1 : 0;
+      if (pt.accel_over_g < 1.0) {
+        ++below_g;
+        below_g_disagree += agrees == "no" ? 1 : 0;
+      }
+    }
+  }
+  fmt::print("  agreement: {} of {} points where the prediction is definite (every species in PS: segregated; none: "
+             "mixed){}\n",
+             agree, definite,
+             below_g > 0 && agree < definite
+                 ? fmt::format("; {} of the {} disagreements at Γω² < g, where the paper does not claim agreement",
+                               below_g_disagree, definite - agree)
+                 : "");
+  if (open > 0)
+    fmt::print("  where only some species are in PS: {} of {} points segregated (the paper: A can drive B out of its "
+               "bifurcation)\n",
+               open_segregated, open);
+  std::int64_t events = 0, tc = 0, checks = 0;  // of this sweep's runs (the checkpoint may hold others)
+  double overlap = 0.0, penetration = 0.0, run_wall = 0.0;
+  for (const auto& pt : points)
+    for (const auto* r : pt.runs) {
+      events += r->events;
+      tc += r->tc_interventions;
+      checks += r->checks_passed;
+      overlap = std::max(overlap, r->max_overlap);
+      penetration = std::max(penetration, r->max_penetration);
+    }
+  for (const auto& t : todo) run_wall += results.at(t.key()).wall_seconds;
+  if (todo.empty())
+    fmt::print("  runs: none simulated, all {} from the checkpoint\n", reused);
+  else
+    fmt::print("  runs: {} simulated in {} on {} thread{} ({:.3g} s of run time each on average){}\n", todo.size(),
+               format_duration(wall), jobs, jobs == 1 ? "" : "s", run_wall / double(todo.size()),
+               reused > 0 ? fmt::format(", {} from the checkpoint", reused) : "");
+  fmt::print("  invariant checks: {} passed (tolerance {}; deepest overlap {:.3g}, deepest plate penetration {:.3g}); "
+             "{} collisions made elastic by TC\n",
+             checks, format_number(scene.invariant_tolerance), overlap, penetration, tc);
+  fmt::print("  prediction: {} window searches in {:.3g} s, largest boundary error {:.2g} in Γ\n",
+             map.points.size() * spec.size(), predict_seconds, map.max_error);
+  if (scene.keep_checkpoint && fs::exists(scene.checkpoint, ec))
+    fmt::print("  checkpoint kept: {} ({} finished runs; --resume reuses them; {} written this process)\n",
+               scene.checkpoint.string(), results.size(), checkpoints_written);
+  print_written(written, batch);
+}
+
+}  // namespace
+
+void register_phase_diagram(CLI::App& app, const Invocation& invocation) {
+  auto flags = std::make_shared<PhaseFlags>();
+  CLI::App* sub = app.add_subcommand(
+      "phase-diagram",
+      "The paper's Fig. 7 by simulation: the many-bead bilayer at every (f, Gamma) of a grid, each run's "
+      "segregated/mixed verdict against random relabellings, set against the predicted PS regions (unique period-1 "
+      "level). Runs in parallel (--jobs); checkpointed as runs finish (--resume reuses finished runs).");
+  sub->add_option("scene", flags->scene, "scene file (TOML), e.g. data/scenes/fig7.toml; see --scene-keys");
+  sub->add_flag("--resume", flags->resume, "reuse the finished runs in the scene's checkpoint (run.checkpoint)");
+  flags->keep_opt = sub->add_flag("--keep-checkpoint", flags->keep_checkpoint,
+                                  "run.keep_checkpoint = true (the default): keep the checkpoint (every finished "
+                                  "run) after the sweep");
+  sub->add_option("--jobs", flags->jobs, "threads running points at once (0: one per core; the results are the same)");
+  flags->f_opt = sub->add_option("--frequencies", flags->frequencies, "grid.frequencies (comma-separated)")->delimiter(',');
+  flags->gamma_opt = sub->add_option("--amplitudes", flags->amplitudes, "grid.amplitudes (comma-separated)")->delimiter(',');
+  flags->t_end_opt = sub->add_option("--t-end", flags->t_end, "run.t_end: simulated time of each run");
+  flags->runs_opt = sub->add_option("--runs", flags->runs, "run.runs: independent seeds per point");
+  flags->seed_opt = sub->add_option("--seed", flags->seed, "system.seed: seed of the first run of every point");
+  flags->beads_opt = sub->add_option("--beads", flags->beads, "system.beads: total beads (shared by fraction)");
+  sub->add_option("--observe", flags->observe, "add outputs: figure")->delimiter(',');
+  sub->add_flag("--no-figures", flags->no_figures, "skip the PNG (and the need for gnuplot)");
+  flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
+  sub->add_flag("-q,--quiet", flags->quiet, "no progress line on stderr");
+  sub->add_flag("--scene-keys", flags->scene_keys, "print every scene key with its type, default and range, and exit");
+  sub->callback([flags, &invocation] { run_phase_diagram(*flags, invocation); });
+}
+
+}  // namespace syncseg::tools

@@ -1,0 +1,434 @@
+// `syncseg simulate <scene> [--resume]`: the many-bead bilayer of the paper
+// (edmd::Simulation), Figs. 4, 5 and 6. Runs `run.runs` independent seeds to `run.t_end`
+// in chunks of simulated time (Simulation::run_until; splitting the calls does not change
+// the trajectory), with progress and an ETA on stderr, invariant checks every
+// `run.invariant_checks`, and a checkpoint every `run.checkpoint_interval`: at each
+// checkpoint time the simulation is synchronised (whether or not the checkpoint is
+// written), so that a run killed at any instant and resumed with --resume ends bit for
+// bit where the uninterrupted run ends. Outputs are written at the end, all or nothing.
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "syncseg/tools/cli/errors.hpp"
+
+#include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/scene/scene_document.hpp"
+#include "syncseg/tools/run/checkpoint.hpp"
+#include "syncseg/tools/run/simulate_run.hpp"
+#include "syncseg/tools/scene/simulate_scene.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/io/xyz.hpp"
+
+namespace syncseg::tools {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kObservers = {"snapshots", "collision_angles", "plate_phases", "segregation"};
+
+struct SimulateFlags {
+  std::string scene;
+  bool resume = false, keep_checkpoint = false, no_figures = false, quiet = false, scene_keys = false;
+  double t_end = 0, gamma = 0;
+  std::int64_t runs = 0, seed = 0, beads = 0;
+  std::string out;
+  std::vector<std::string> observe;
+  CLI::Option *t_end_opt{}, *gamma_opt{}, *runs_opt{}, *seed_opt{}, *beads_opt{}, *out_opt{}, *keep_opt{};
+};
+
+void apply_flags(SceneDocument& doc, const SimulateFlags& f) {
+  auto set = [&](CLI::Option* opt, const char* path, auto value) {
+    if (opt->count() > 0) doc.set(path, value, long_flag_name(opt));
+  };
+  set(f.t_end_opt, "run.t_end", f.t_end);
+  set(f.gamma_opt, "drive.amplitude", f.gamma);
+  set(f.runs_opt, "run.runs", f.runs);
+  set(f.seed_opt, "system.seed", f.seed);
+  set(f.beads_opt, "system.beads", f.beads);
+  if (f.out_opt->count() > 0) doc.set("output.dir", f.out, long_flag_name(f.out_opt));
+  if (f.keep_opt->count() > 0) doc.set("run.keep_checkpoint", true, long_flag_name(f.keep_opt));
+  apply_observe(doc, f.observe, kObservers);
+}
+
+// ---- checkpoints -----------------------------------------------------------------------
+
+std::string observer_blob(const edmd::Observer* o) {
+  if (!o) return {};
+  std::ostringstream out(std::ios::binary);
+  o->save(out);
+  if (!out) throw RunError("checkpoint: an observer could not be saved");
+  return out.str();
+}
+
+void load_observer(edmd::Observer* o, const std::string& blob, const char* what) {
+  if (!o) return;
+  std::istringstream in(blob, std::ios::binary);
+  try {
+    o->load(in);
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("checkpoint: the {} data do not load: {}", what, e.what()));
+  }
+}
+
+std::string checkpoint_payload(const SimulateScene& scene, const SimulateState& state, const edmd::Simulation* sim,
+                               double wall_seconds) {
+  BinaryWriter w;
+  w.put_string(scene.fingerprint);
+  w.put(std::uint32_t(scene.runs));
+  w.put(state.run);
+  w.put(state.next_checkpoint);
+  w.put(state.next_check);
+  w.put(state.checks_passed);
+  w.put(state.max_overlap);
+  w.put(state.max_penetration);
+  w.put(wall_seconds);
+  w.put(std::uint64_t(state.completed.size()));
+  for (const auto& r : state.completed) {
+    w.put(r.seed);
+    w.put(r.time);
+    w.put(r.counters);
+    w.put_beads(r.final_state);
+  }
+  w.put_string(observer_blob(state.snapshots.get()));
+  w.put_string(observer_blob(state.angles.get()));
+  w.put_string(observer_blob(state.phases.get()));
+  w.put(std::uint64_t(state.segregation.size()));
+  for (const auto& s : state.segregation) w.put_string(observer_blob(s.get()));
+  std::string simulation;
+  if (sim) {
+    std::ostringstream out(std::ios::binary);
+    sim->save(out);
+    simulation = out.str();
+  }
+  w.put_string(simulation);
+  return w.take();
+}
+
+// Restores `state` from a checkpoint payload; returns the current run's Simulation blob.
+std::string restore(const SimulateScene& scene, SimulateState& state, const std::string& payload,
+                    const fs::path& path) {
+  BinaryReader r(payload);
+  try {
+    const std::string fingerprint = r.get_string();
+    if (fingerprint != scene.fingerprint)
+      throw InputError(fmt::format("{}: the checkpoint was written for another scene ({}); refusing to resume: run "
+                                   "without --resume to start afresh",
+                                   path.string(), fingerprint_difference(fingerprint, scene.fingerprint)));
+    const auto runs = r.get<std::uint32_t>();
+    if (runs != std::uint32_t(scene.runs)) throw std::runtime_error("run count differs");
+    state.run = r.get<std::uint32_t>();
+    state.next_checkpoint = r.get<std::uint64_t>();
+    state.next_check = r.get<std::uint64_t>();
+    state.checks_passed = r.get<std::int64_t>();
+    state.max_overlap = r.get<double>();
+    state.max_penetration = r.get<double>();
+    state.wall_before = r.get<double>();
+    const auto completed = r.get<std::uint64_t>();
+    if (completed != state.run || state.run >= runs) throw std::runtime_error("corrupt run index");
+    state.completed.resize(completed);
+    for (auto& rec : state.completed) {
+      rec.seed = r.get<std::uint64_t>();
+      rec.time = r.get<double>();
+      rec.counters = r.get<edmd::Counters>();
+      rec.final_state = r.get_beads();
+    }
+    state.make_observers(scene);
+    load_observer(state.snapshots.get(), r.get_string(), "snapshot");
+    load_observer(state.angles.get(), r.get_string(), "collision-angle");
+    load_observer(state.phases.get(), r.get_string(), "plate-phase");
+    const auto seg = r.get<std::uint64_t>();
+    // One per run begun: the current run's too, unless the checkpoint falls between runs.
+    if (scene.segregation && (seg < state.run || seg > std::uint64_t(state.run) + 1))
+      throw std::runtime_error("corrupt segregation data");
+    for (std::uint64_t k = 0; k < seg; ++k) {
+      const std::string blob = r.get_string();
+      load_observer(state.segregation_of(scene, std::uint32_t(k)), blob, "segregation");
+    }
+    std::string simulation = r.get_string();
+    if (!r.done()) throw std::runtime_error("trailing data");
+    return simulation;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: not a usable checkpoint ({}); run without --resume to start afresh",
+                                 path.string(), e.what()));
+  }
+}
+
+// ---- the runs --------------------------------------------------------------------------
+
+struct RunTotals {
+  edmd::Counters at_start;  // counters already done when this process started (resume)
+  double wall = 0.0;        // this process
+  std::size_t bytes = 0;    // Simulation::bytes() of the last run
+  std::int64_t checkpoints_written = 0;
+  bool resumed = false;
+};
+
+edmd::Counters sum(const edmd::Counters& a, const edmd::Counters& b) {
+  edmd::Counters c = a;
+  return c += b;
+}
+
+void check_invariants(const SimulateScene& scene, SimulateState& state, const edmd::Simulation& sim) {
+  const edmd::InvariantReport report = sim.check_invariants(scene.invariant_tolerance);
+  state.max_overlap = std::max(state.max_overlap, report.max_overlap);
+  state.max_penetration = std::max(state.max_penetration, report.max_plate_penetration);
+  if (!report.ok())
+    throw RunError(fmt::format("invariant check failed in run {} at t = {} (tolerance {}): {}", state.run + 1,
+                               format_number(sim.time()), format_number(scene.invariant_tolerance), report.report()));
+  ++state.checks_passed;
+}
+
+// A tick of the progress line: about 200 per run, on a fixed grid of simulated time.
+double progress_tick(const SimulateScene& scene) { return scene.t_end / 200.0; }
+
+RunTotals run_all(const SimulateScene& scene, SimulateState& state, std::optional<std::string> simulation_blob,
+                  bool quiet) {
+  RunTotals totals;
+  totals.resumed = simulation_blob.has_value();
+  const auto t0 = Clock::now();
+  const double period = scene.system.period();
+  const double periods_per_run = scene.t_end / period;
+  Progress progress(fmt::format("simulate {}", scene.name), periods_per_run * scene.runs, "periods",
+                    ProgressOptions{.quiet = quiet});
+  for (const auto& r : state.completed) totals.at_start = sum(totals.at_start, r.counters);
+  const double end_slack = scene.t_end * (1.0 - 1e-12);
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+
+  for (; state.run < std::uint32_t(scene.runs); ++state.run) {
+    edmd::SystemParams params = scene.system;
+    params.seed += state.run;
+    edmd::Simulation sim(params);
+    if (state.run == 0 && state.snapshots) sim.add_observer(state.snapshots.get());
+    if (state.angles) sim.add_observer(state.angles.get());
+    if (state.phases) sim.add_observer(state.phases.get());
+    if (auto* seg = state.segregation_of(scene, state.run)) sim.add_observer(seg);
+    if (simulation_blob && !simulation_blob->empty()) {
+      std::istringstream in(*simulation_blob, std::ios::binary);
+      try {
+        sim.load(in);
+      } catch (const std::exception& e) {
+        throw InputError(fmt::format("{}: the simulation state does not load: {}", scene.checkpoint.string(), e.what()));
+      }
+      totals.at_start = sum(totals.at_start, sim.counters());
+    }
+    simulation_blob.reset();
+
+    // Chunks end at the run's end, checkpoint times, invariant checks and progress ticks,
+    // each on its own fixed grid of simulated time (indices, not times, are advanced: a
+    // run_until(t) may end a rounding below t).
+    const double tick = progress_tick(scene);
+    std::uint64_t next_tick = std::uint64_t(std::floor(sim.time() / tick)) + 1;
+    bool checked_at_end = false;
+    while (true) {
+      if (sim.time() >= scene.t_end) break;
+      // A checkpoint, check or tick within a rounding of t_end is at t_end: a sample due at
+      // t_end is then taken at t_end itself, not an ulp before (k * (t_end / n) can come out
+      // short). (No checkpoint is synchronised at t_end either way.)
+      const auto on_grid = [&](double t) { return t >= end_slack ? scene.t_end : t; };
+      const double t_checkpoint = on_grid(double(state.next_checkpoint) * scene.checkpoint_interval);
+      const double t_check = on_grid(double(state.next_check) * scene.invariant_interval);
+      const double t_tick = on_grid(double(next_tick) * tick);
+      const double target = std::min({scene.t_end, t_checkpoint, t_check, t_tick});
+      edmd::RunStatus status;
+      while ((status = sim.run_until(target, kEventsBetweenProgress)) == edmd::RunStatus::Paused)
+        progress.update(state.run * periods_per_run + sim.time() / period);
+      if (status != edmd::RunStatus::Completed)
+        throw RunError(fmt::format("run {} stopped at t = {}: {}", state.run + 1, format_number(sim.time()),
+                                   sim.report()));
+      if (target == t_checkpoint) {
+        ++state.next_checkpoint;
+        if (t_checkpoint < end_slack) {
+          // Synchronised at every checkpoint time, written or not: the trajectory is the same.
+          sim.synchronise();
+          if (scene.write_checkpoints) {
+            write_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate,
+                                  checkpoint_payload(scene, state, &sim, state.wall_before + elapsed()));
+            ++totals.checkpoints_written;
+          }
+        }
+      }
+      if (target == t_check) {
+        ++state.next_check;
+        check_invariants(scene, state, sim);
+        checked_at_end = target >= scene.t_end;
+      }
+      if (target == t_tick) ++next_tick;
+      progress.update(state.run * periods_per_run + sim.time() / period);
+      if (target >= scene.t_end) break;
+    }
+    if (!checked_at_end) check_invariants(scene, state, sim);
+    RunRecord rec;
+    rec.seed = params.seed;
+    rec.time = sim.time();
+    rec.counters = sim.counters();
+    rec.final_state = beads_by_id(sim);
+    state.completed.push_back(std::move(rec));
+    totals.bytes = sim.bytes();
+    state.next_checkpoint = 1;
+    state.next_check = 1;
+    // Between runs: a checkpoint that starts the next run afresh.
+    if (state.run + 1 < std::uint32_t(scene.runs) && scene.write_checkpoints) {
+      ++state.run;
+      write_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate,
+                            checkpoint_payload(scene, state, nullptr, state.wall_before + elapsed()));
+      ++totals.checkpoints_written;
+      --state.run;
+    }
+  }
+  progress.finish();
+  totals.wall = elapsed();
+  return totals;
+}
+
+// ---- summary ---------------------------------------------------------------------------
+
+std::string count(std::int64_t n) {
+  std::string digits = std::to_string(n), out;
+  for (std::size_t k = 0; k < digits.size(); ++k) {
+    if (k > 0 && (digits.size() - k) % 3 == 0) out += ',';
+    out += digits[k];
+  }
+  return out;
+}
+
+void print_summary(const SimulateScene& scene, const SimulateState& state, const RunTotals& totals) {
+  const auto& p = scene.system;
+  std::vector<std::string> species;
+  for (std::size_t s = 0; s < scene.species_count(); ++s)
+    species.push_back(fmt::format("{} {} (ε {})", scene.species_name(s), p.counts[s], format_number(p.restitution.plate[s])));
+  fmt::print("{}: bilayer of {} beads ({}), L = {}, H = {}, Γ = {}, f = {}, g = {}; t = 0 to {}, {} run{} (seed {}{})\n",
+             scene.name, p.total(), join(species), format_number(p.box), format_number(p.room),
+             format_number(p.drive.amplitude), format_number(p.drive.frequency), format_number(p.gravity),
+             format_number(scene.t_end), scene.runs, scene.runs == 1 ? "" : "s", p.seed,
+             scene.runs == 1 ? "" : fmt::format("..{}", p.seed + std::uint64_t(scene.runs - 1)));
+  edmd::Counters c;
+  for (const auto& r : state.completed) c = sum(c, r.counters);
+  fmt::print("  events: {} (pair {}, bottom {}, top {}, cell {}, lift-off {}, recheck {}, stale {})\n", count(c.events()),
+             count(c.pair), count(c.bottom), count(c.top), count(c.cell), count(c.liftoff), count(c.recheck),
+             count(c.stale));
+  const double events = double(c.events() - totals.at_start.events());
+  const double collisions = double(c.collisions() - totals.at_start.collisions());
+  const double wall = std::max(totals.wall, 1e-9);
+  fmt::print("  speed: {:.4g} events/s, {:.4g} collisions/s (pair + plate); wall time {}{}\n", events / wall,
+             collisions / wall, format_duration(totals.wall),
+             totals.resumed ? fmt::format(" since the resume ({} in all)", format_duration(state.wall_before + totals.wall))
+                            : "");
+  fmt::print("  TC model: {} pair and {} plate collisions made elastic; {} rides on a plate, {} pair collisions "
+             "with a riding bead\n",
+             count(c.tc_pair), count(c.tc_plate), count(c.ride_starts), count(c.held_pair));
+  // Most collisions elastic by TC: beads pressed on one another, which is what a slow run
+  // of such a scene spends its events on; say so rather than leave the user guessing.
+  if (c.pair > 0 && 2 * c.tc_pair > c.pair)
+    fmt::print("  note: TC made {:.0f}% of the pair collisions elastic: beads pressed on one another (ε near 0, or "
+               "Γω² < g) are resolved as chains of micro-collisions, the events this run spent most on "
+               "(edmd/README.md, \"Pressed contacts\")\n",
+               100.0 * double(c.tc_pair) / double(c.pair));
+  if (c.contact_failures > 0) fmt::print("  CONTACT SOLVER FAILURES: {}\n", c.contact_failures);
+  fmt::print("  invariant checks: {} passed (tolerance {}; deepest overlap {:.3g}, deepest plate penetration {:.3g})\n",
+             state.checks_passed, format_number(scene.invariant_tolerance), state.max_overlap, state.max_penetration);
+  fmt::print("  memory: {:.1f} bytes per bead ({} in all)\n", double(totals.bytes) / double(p.total()),
+             count(std::int64_t(totals.bytes)));
+  fmt::print("  checkpoints: {} written this process{}\n", totals.checkpoints_written,
+             scene.write_checkpoints ? fmt::format(" every {} time units", format_number(scene.checkpoint_interval))
+                                     : " (run.checkpoints = false)");
+  for (const auto& line : observer_summary(scene, state)) fmt::print("  {}\n", line);
+}
+
+// ---- the subcommand --------------------------------------------------------------------
+
+void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
+  const std::vector<std::string> species = scene_species(flags.scene);
+  const auto schema = simulate_scene_schema(species);
+  if (flags.scene_keys) {
+    std::cout << format_schema(*schema);
+    return;
+  }
+  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
+  doc.check(*schema);  // the file's own problems first, with its line numbers
+  apply_flags(doc, flags);
+  doc.check(*schema);  // then the flags' values
+  const SimulateScene scene = read_simulate_scene(doc);
+  for (const auto& note : scene.notes) std::cerr << note << "\n";
+
+  std::optional<fs::path> gnuplot;
+  if (scene.any_figure() && !flags.no_figures) {
+    for (const char* table : {"observe.snapshots", "observe.collision_angles", "observe.plate_phases", "observe.segregation"})
+      if (doc.has(table) && doc.boolean(std::string(table) + ".figure")) {
+        gnuplot = require_gnuplot(doc, table);
+        break;
+      }
+  }
+
+  SimulateState state;
+  std::optional<std::string> simulation_blob;
+  if (flags.resume) {
+    simulation_blob =
+        restore(scene, state, read_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate), scene.checkpoint);
+  } else {
+    state.make_observers(scene);
+    if (scene.write_checkpoints)
+      note_checkpoint_replaced(scene.checkpoint, CheckpointKind::Simulate, "use --resume to continue it");
+  }
+
+  const RunTotals totals = run_all(scene, state, std::move(simulation_blob), flags.quiet);
+
+  Metadata metadata = run_metadata(invocation, scene.file.string());
+  for (const auto& m : scene.metadata) metadata.push_back(m);
+  OutputBatch batch(scene.output_dir);
+  batch.track_as("simulate " + scene.name);
+  write_simulate_outputs(scene, state, metadata, batch, flags.no_figures ? std::nullopt : gnuplot);
+  const auto written = batch.commit();
+
+  std::error_code ec;
+  const bool keep = scene.keep_checkpoint;
+  if (!keep) fs::remove(scene.checkpoint, ec);
+  remove_checkpoint_temporaries(scene.checkpoint);
+  print_summary(scene, state, totals);
+  print_written(written, batch);
+  if (keep && fs::exists(scene.checkpoint, ec)) fmt::print("kept {}\n", scene.checkpoint.string());
+}
+
+}  // namespace
+
+void register_simulate(CLI::App& app, const Invocation& invocation) {
+  auto flags = std::make_shared<SimulateFlags>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate",
+      "The many-bead bilayer between the vibrated plates, event by event (edmd::Simulation): snapshots (Fig. 5), "
+      "collision angles (Fig. 4), plate phases and segregation (Fig. 6), as the scene's [observe] asks. "
+      "Checkpointed; --resume continues a killed run to the same final state, bit for bit.");
+  sub->add_option("scene", flags->scene, "scene file (TOML), e.g. data/scenes/fig5.toml; see --scene-keys");
+  sub->add_flag("--resume", flags->resume, "continue from the scene's checkpoint (run.checkpoint)");
+  flags->keep_opt = sub->add_flag("--keep-checkpoint", flags->keep_checkpoint,
+                                  "run.keep_checkpoint: keep the last checkpoint after a successful run");
+  flags->t_end_opt = sub->add_option("--t-end", flags->t_end, "run.t_end: simulated time of each run");
+  flags->runs_opt = sub->add_option("--runs", flags->runs, "run.runs: independent seeds");
+  flags->seed_opt = sub->add_option("--seed", flags->seed, "system.seed: seed of the first run");
+  flags->beads_opt = sub->add_option("--beads", flags->beads, "system.beads: total beads (shared by fraction)");
+  flags->gamma_opt = sub->add_option("--gamma", flags->gamma, "drive.amplitude: plate amplitude Gamma");
+  sub->add_option("--observe", flags->observe,
+                  "add observers: snapshots, collision_angles, plate_phases, segregation (comma-separated)")
+      ->delimiter(',');
+  sub->add_flag("--no-figures", flags->no_figures, "skip every PNG (and the need for gnuplot)");
+  flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
+  sub->add_flag("-q,--quiet", flags->quiet, "no progress line on stderr");
+  sub->add_flag("--scene-keys", flags->scene_keys, "print every scene key with its type, default and range, and exit");
+  sub->callback([flags, &invocation] { run_simulate(*flags, invocation); });
+}
+
+}  // namespace syncseg::tools

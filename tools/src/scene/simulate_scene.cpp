@@ -1,0 +1,602 @@
+#include "syncseg/tools/scene/simulate_scene.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/scene/scene_keys.hpp"
+#include "syncseg/tools/cli/text.hpp"
+
+namespace syncseg::tools {
+namespace {
+
+constexpr double kMaxBeads = 2147483648.0;  // 2^31, edmd's limit
+constexpr double kMaxTime = 1e7;
+constexpr double kMaxRuns = 1000;
+constexpr double kSweepTEnd = 20.0;  // a phase-diagram point: the paper's two Fig. 6 cases are told apart by then
+
+// The paper's plate restitution for its two species; any other name defaults to A's.
+double default_restitution(const std::string& species) { return species == "B" ? 0.8 : 0.5; }
+
+// The paper's ε_AB, the default of every pair of different species.
+constexpr double kDefaultCrossRestitution = 0.7;
+
+std::vector<KeySpec> figure_request_keys(std::int64_t width, std::int64_t height, const std::string& what) {
+  std::vector<KeySpec> keys = {boolean_key("figure", true, "draw " + what + " (PNG, through gnuplot)")};
+  for (auto& k : figure_keys(width, height)) keys.push_back(std::move(k));
+  return keys;
+}
+
+TableSpec output_table() {
+  return table_spec("output", "where to write",
+                    {string_key("dir", "", Range::any(), "output directory, created; \"\" for out/<name>")});
+}
+
+TableSpec make_schema(const std::vector<std::string>& species, SceneFlavour flavour) {
+  const bool sweep = flavour == SceneFlavour::PhaseDiagram;
+  const edmd::SystemParams paper = edmd::paper_bilayer();
+  const std::string speed_unit = "bead diameters per time unit";
+
+  TableSpec system = table_spec(
+      "system", "the bilayer: beads between two plates, periodic in x and y (edmd::SystemParams)",
+      {
+          integer_key("beads", paper.total(), Range::between(1, kMaxBeads), "",
+                      "total beads, shared among the species by species.<name>.fraction (ignored when every "
+                      "species sets beads)"),
+          number_key("box", paper.box, Range::at_least(edmd::kMinBox), "bead diameters",
+                     "L: the periodic x-y box is L x L (at most floor(L)^2 beads; at least four cells across, "
+                     "L < 16385: at most 2^28 cells)", true),
+          number_key("H", paper.room, Range::open(0, 1), "bead diameters",
+                     "H = h - 1: the travel of a bead centre between the plates, < 1 (a single layer)", true),
+          number_key("gravity", paper.gravity, Range::at_least(0), "bead diameters per time unit^2",
+                     "g (980: time unit = s for 1 cm beads)", true),
+          number_key("tc", paper.tc, Range::at_least(0), "time units",
+                     "TC model (Luding & McNamara): a collision within tc of a bead's previous one is elastic", true),
+          number_key("roughness", paper.roughness, Range::at_least(0), speed_unit,
+                     "standard deviation of a Gaussian tangential kick at each bead-bead collision (0: smooth)", true),
+          integer_key("seed", std::int64_t(paper.seed), Range::between(0, 9.007199254740992e15), "",
+                      "placement, velocities and kicks of the first run; run k (0-based) uses seed + k"),
+          // As bounce's initial.speed: beyond 1e6 a flight is shorter than the clock resolves.
+          number_key("initial_speed", paper.initial_speed, Range::between(0, 1e6), speed_unit,
+                     "initial velocity components uniform in [-initial_speed, initial_speed]", true),
+      });
+
+  TableSpec drive = table_spec("drive", "the plates' sinusoidal drive: bottom at Gamma sin(2 pi f t), top at h + that",
+                               {
+                                   number_key("amplitude", paper.drive.amplitude, Range::at_least(0), "bead diameters",
+                                              "Gamma", true),
+                                   number_key("frequency", paper.drive.frequency, Range::greater_than(0), "1/time unit",
+                                              "f", true),
+                               });
+
+  auto species_entry = std::make_shared<TableSpec>();
+  species_entry->help = "one species of beads, named by the table (e.g. [species.A])";
+  species_entry->keys = {
+      number_key("restitution", 0.5, Range::between(0, 1), "",
+                 "bead-plate restitution epsilon; unset: the paper's A 0.5, B 0.8 (0.5 for other names)"),
+      number_key("fraction", 0.5, Range::between(0, 1), "",
+                 "share of system.beads; unset: an equal share of what the other species leave"),
+      integer_key("beads", 0, Range::between(0, kMaxBeads), "",
+                  "beads of this species; set it for every species (then system.beads is their sum) or for none"),
+  };
+  TableSpec species_table = table_spec("species", "the bead species (equal size and mass)", {});
+  species_table.entry = species_entry;
+  species_table.default_entries = {"A", "B"};
+
+  TableSpec pairs = table_spec("pairs",
+                               "bead-bead restitution of each pair of species, keyed by the two names (AB = 0.7; "
+                               "AB and BA are the same pair)",
+                               {});
+  std::set<std::string> declared;
+  for (std::size_t i = 0; i < species.size(); ++i)
+    for (std::size_t j = i; j < species.size(); ++j) {
+      const bool same = i == j;
+      const std::string help =
+          same ? fmt::format("epsilon_{0}{0}; unset: species.{0}.restitution", species[i])
+               : fmt::format("epsilon_{}{} (= {}{}); unset: the paper's epsilon_AB, 0.7", species[i], species[j],
+                             species[j], species[i]);
+      const double fallback = same ? default_restitution(species[i]) : kDefaultCrossRestitution;
+      for (const std::string& key : {species[i] + species[j], species[j] + species[i]}) {
+        if (!declared.insert(key).second) continue;
+        pairs.keys.push_back(number_key(key, fallback, Range::between(0, 1), "", help));
+      }
+    }
+
+  TableSpec run = table_spec(
+      "run", sweep ? "each run of each point: its length, independent seeds, the sweep's checkpoint, invariant checks"
+                   : "the run: its length, independent seeds, checkpoints and invariant checks",
+      {
+          number_key("t_end", sweep ? kSweepTEnd : 90.0, Range::between(1e-9, kMaxTime), "time units",
+                     sweep ? "simulated time of each run, from 0; the verdict is taken at its end"
+                           : "simulated time of each run, from 0"),
+          integer_key("runs", 1, Range::between(1, kMaxRuns), "",
+                      sweep ? "independent runs (seeds system.seed + k) per point"
+                            : "independent runs (seeds system.seed + k) for error bars (the paper's Fig. 6: over ten)"),
+      });
+  if (!sweep)
+    run.keys.push_back(number_key("checkpoint_interval", 0.0, Range::at_least(0), "time units",
+                                  "a checkpoint every this much simulated time; 0: t_end / 20"));
+  for (auto& k : std::vector<KeySpec>{
+           boolean_key("checkpoints", true,
+                       sweep ? "write the sweep's checkpoint (every finished run; at most every 2 s, and at the end; the results are "
+                             "the same either way)"
+                             : "write the checkpoints (the run is the same either way)"),
+           string_key("checkpoint", "", Range::any(), "checkpoint file; \"\" for <output dir>/checkpoint.bin"),
+           sweep ? boolean_key("keep_checkpoint", true,
+                               "keep the checkpoint (every finished run) after a successful sweep, for a later "
+                               "--resume with more points or runs; false: remove it")
+                 : boolean_key("keep_checkpoint", false,
+                               "keep the last checkpoint after a successful run (--keep-checkpoint)"),
+           number_key("invariant_checks", 0.0, Range::at_least(0), "time units",
+                      "check overlaps, plate penetrations and missed events every this much time, and at the end; "
+                      "0: t_end / 10"),
+           number_key("invariant_tolerance", 1e-9, Range::between(1e-15, 1e-2), "bead diameters",
+                      "largest overlap or penetration that passes"),
+       })
+    run.keys.push_back(std::move(k));
+
+  TableSpec snapshots = table_spec(
+      "snapshots", "bead configurations (species, position, velocity, id) as extended XYZ, and the x-y projection",
+      {
+          number_list_key("times", {0, 15, 30, 50, 80, 90}, Range::at_least(0), "time units",
+                          "ascending snapshot times (the paper's Fig. 5: 0, 15, 30, 50, 80, 90), <= run.t_end"),
+          integer_key("columns", 0, Range::between(0, 100), "", "figure panels per row; 0: about sqrt(frames)"),
+      },
+      true);
+  for (auto& k : figure_request_keys(1500, 1000, "the x-y projections (A dark, B white), one panel per time"))
+    snapshots.keys.push_back(std::move(k));
+
+  const edmd::CollisionAngleOptions angles_default;
+  TableSpec angles = table_spec(
+      "collision_angles",
+      "histograms of the angle theta between the horizontal and the line of centres at bead-bead collisions, "
+      "per species pair, and the effective horizontal restitution eps_eff(theta) (the paper's Fig. 4)",
+      {
+          integer_key("bins", angles_default.bins, Range::between(2, 100000), "", "bins over theta in [0, pi/2]"),
+          number_key("start", angles_default.start, Range::at_least(0), "time units", "collisions before are ignored"),
+      },
+      true);
+  for (auto& k : figure_request_keys(1100, 750, "the distributions with an eps_eff(theta) inset"))
+    angles.keys.push_back(std::move(k));
+
+  TableSpec phases = table_spec(
+      "plate_phases", "histograms of the plate phase at bead-plate impacts, per species and plate",
+      {
+          integer_key("bins", 90, Range::between(2, 100000), "", "bins over the phase omega t in [0, 2 pi)"),
+          number_key("start", 0.0, Range::at_least(0), "time units", "impacts before are ignored"),
+      },
+      true);
+  for (auto& k : figure_request_keys(1000, 650, "a histogram per species (both plates)")) phases.keys.push_back(std::move(k));
+
+  const edmd::SegregationOptions seg;
+  std::vector<KeySpec> verdict_keys = {
+      number_key("tile", seg.tile, Range::at_least(1), "bead diameters", "tile side (<= box / 2)", true),
+      number_key("interval", seg.interval, Range::greater_than(0), "time units", "time between samples", true),
+      number_key("start", seg.start, Range::at_least(0), "time units", "first sample", true),
+      integer_key("relabellings", seg.relabellings, Range::between(19, 100000), "",
+                  "random relabellings M for the verdict (p >= 1/(M+1))"),
+      number_key("threshold", seg.threshold, Range::greater_than(0), "",
+                 "S / mean(S_relabelled) above which (and above every relabelling) the state is segregated", true),
+  };
+  std::vector<KeySpec> mobility_keys = {
+      integer_key("mobility_bins", seg.mobility_bins, Range::between(2, 1000), "", "bins of psi in [-1, 1]"),
+      number_key("early_from", seg.early_from, Range::at_least(0), "time units", "early window of the mobility", true),
+      number_key("early_to", seg.early_to, Range::at_least(0), "time units", "... to (> early_from)", true),
+      number_key("late_from", seg.late_from, Range::at_least(0), "time units", "late window: from here to the end", true),
+  };
+  const KeySpec relabel_seed = integer_key("seed", std::int64_t(seg.seed), Range::between(0, 9.007199254740992e15), "",
+                                           "seed of the relabellings");
+  TableSpec segregation = table_spec(
+      "segregation",
+      "the x-y order parameter psi on square tiles: S(t) against random relabellings, the characteristic length "
+      "L(t) and its power-law fit, the mobility against psi, and the segregated/mixed verdict (the paper's Fig. 6)",
+      verdict_keys, true);
+  for (auto& k : mobility_keys) segregation.keys.push_back(std::move(k));
+  segregation.keys.push_back(relabel_seed);
+  segregation.keys.push_back(
+      number_key("fit_from", 1.0, Range::at_least(0), "time units", "L(t) is fitted by a power law over t >= this"));
+  for (auto& k : figure_request_keys(1100, 750, "L(t) with error bars (and the mobility as a second PNG)"))
+    segregation.keys.push_back(std::move(k));
+  // The sweep's verdict is taken once, at each run's end: no sample times to choose.
+  std::vector<KeySpec> end_verdict_keys;
+  for (const auto& k : verdict_keys)
+    if (k.name != "interval" && k.name != "start") end_verdict_keys.push_back(k);
+  end_verdict_keys.push_back(relabel_seed);
+  TableSpec verdict = table_spec(
+      "verdict",
+      "the segregated/mixed verdict of each run, taken at its end: S, the occupancy-weighted mean square of psi = "
+      "(n_first - n_others)/(n_first + n_others) on square tiles (the first species against the others), against "
+      "random relabellings of the species (edmd::SegregationObserver)",
+      end_verdict_keys);
+
+  TableSpec root;
+  root.keys = {
+      string_key("name", "", Range::any(), "scene name: default output dir out/<name>; \"\" for the file name"),
+      string_key("description", "", Range::any(), "free text, copied to output headers"),
+  };
+  if (sweep) {
+    root.tables = {system, species_table, pairs, run, verdict,
+                   table_spec("observe", "what to draw: each table present is one output", {}), output_table()};
+    return root;
+  }
+  TableSpec observe = table_spec("observe", "what to record: each table present is one observer (none: no per-event cost)", {});
+  observe.tables = {snapshots, angles, phases, segregation};
+  root.tables = {system, drive, species_table, pairs, run, observe, output_table()};
+  return root;
+}
+
+FigureRequestOptions read_figure_request(const SceneDocument& doc, const std::string& table) {
+  FigureRequestOptions f;
+  f.enabled = doc.boolean(table + ".figure");
+  f.figure = read_figure_options(doc, table);
+  return f;
+}
+
+// Keys that do not shape the run: a checkpoint is resumable whatever they say.
+bool shapes_run(const std::string& key) {
+  static const std::set<std::string> excluded = {"name", "description", "output.dir", "run.checkpoint",
+                                                 "run.checkpoints", "run.keep_checkpoint"};
+  if (excluded.count(key)) return false;
+  if (key.rfind("observe.", 0) == 0) {
+    const std::string leaf = key.substr(key.rfind('.') + 1);
+    static const std::set<std::string> looks = {"figure", "width", "height", "keep_script", "title", "columns"};
+    if (looks.count(leaf)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool SimulateScene::any_figure() const noexcept {
+  return (snapshots && snapshots->figure.enabled) || (collision_angles && collision_angles->figure.enabled) ||
+         (plate_phases && plate_phases->figure.enabled) || (segregation && segregation->figure.enabled);
+}
+
+std::vector<std::string> scene_species(const std::filesystem::path& file) {
+  std::vector<std::string> names;
+  if (!file.empty()) {
+    try {
+      const toml::table root = toml::parse_file(file.string());
+      if (const auto* species = root["species"].as_table())
+        for (auto&& [key, node] : *species) names.emplace_back(key.str());
+    } catch (const toml::parse_error&) {
+      // Reported with its line by SceneDocument::from_file.
+    }
+  }
+  std::sort(names.begin(), names.end());
+  if (names.empty()) names = {"A", "B"};
+  return names;
+}
+
+std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::string>& species,
+                                                       SceneFlavour flavour) {
+  return std::make_shared<const TableSpec>(make_schema(species, flavour));
+}
+
+SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour) {
+  const bool sweep = flavour == SceneFlavour::PhaseDiagram;
+  SimulateScene scene;
+  scene.file = doc.file();
+  scene.name = ps_scene_name(doc, sweep ? "phase_diagram" : "simulate");
+  scene.description = doc.string("description");
+  const std::string dir = doc.string("output.dir");
+  scene.output_dir = dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(dir);
+
+  edmd::SystemParams& p = scene.system;
+  p = edmd::paper_bilayer();
+  p.geometry = edmd::Geometry::Bilayer;
+  p.box = doc.number("system.box");
+  p.room = doc.number("system.H");
+  p.gravity = doc.number("system.gravity");
+  p.tc = doc.number("system.tc");
+  p.roughness = doc.number("system.roughness");
+  p.seed = std::uint64_t(doc.integer("system.seed"));
+  p.initial_speed = doc.number("system.initial_speed");
+  if (!sweep) {
+    p.drive.amplitude = doc.number("drive.amplitude");
+    p.drive.frequency = doc.number("drive.frequency");
+  }
+
+  // Species, their plate restitution and their counts.
+  const std::vector<std::string> names = doc.entries("species");
+  const std::size_t n = names.size();
+  core::RestitutionTable& table = p.restitution;
+  table.species = names;
+  table.plate.assign(n, 0.0);
+  table.pair.assign(n, std::vector<double>(n, 0.0));
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::string key = "species." + names[s] + ".restitution";
+    table.plate[s] = doc.has(key) ? doc.number(key) : default_restitution(names[s]);
+  }
+  std::size_t with_beads = 0;
+  for (const auto& name : names) with_beads += doc.has("species." + name + ".beads") ? 1 : 0;
+  p.counts.assign(n, 0);
+  if (with_beads > 0) {
+    for (std::size_t s = 0; s < n; ++s) {
+      const std::string key = "species." + names[s] + ".beads";
+      if (!doc.has(key))
+        doc.fail("species." + names[s], fmt::format("set species.{}.beads too (another species sets beads), or "
+                                                    "use fractions of system.beads for every species", names[s]));
+      if (doc.has("species." + names[s] + ".fraction"))
+        doc.fail("species." + names[s] + ".fraction",
+                 fmt::format("species.{0}.beads and species.{0}.fraction: set one of the two", names[s]));
+      p.counts[s] = doc.integer(key);
+    }
+    const std::int64_t total = p.total();
+    if (doc.has("system.beads") && doc.integer("system.beads") != total)
+      doc.fail("system.beads", fmt::format("key 'system.beads' = {} is not the sum of species.<name>.beads ({}): "
+                                           "leave it out or make them agree", doc.integer("system.beads"), total));
+    if (total < 1) doc.fail("species", "every species has 0 beads: allowed at least one bead in all");
+  } else {
+    const std::int64_t total = doc.integer("system.beads");
+    std::vector<double> fraction(n, 0.0);
+    double given = 0.0;
+    std::size_t unset = 0;
+    std::string last_set;
+    for (std::size_t s = 0; s < n; ++s) {
+      const std::string key = "species." + names[s] + ".fraction";
+      if (doc.has(key)) {
+        fraction[s] = doc.number(key);
+        given += fraction[s];
+        last_set = key;
+      } else {
+        ++unset;
+      }
+    }
+    if (given > 1.0 + 1e-9)
+      doc.fail(last_set, fmt::format("the species fractions add up to {} > 1", format_number(given)));
+    if (unset == 0 && std::abs(given - 1.0) > 1e-9)
+      doc.fail(last_set, fmt::format("the species fractions add up to {}: allowed 1 (or leave one out to take the rest)",
+                                     format_number(given)));
+    for (std::size_t s = 0; s < n; ++s)
+      if (!doc.has("species." + names[s] + ".fraction")) fraction[s] = std::max(0.0, 1.0 - given) / double(unset);
+    std::int64_t assigned = 0;
+    for (std::size_t s = 0; s + 1 < n; ++s) {
+      p.counts[s] = std::min<std::int64_t>(total - assigned, std::llround(fraction[s] * double(total)));
+      assigned += p.counts[s];
+    }
+    p.counts[n - 1] = total - assigned;
+  }
+
+  // Pair restitution: AB or BA, not both.
+  std::map<std::string, std::pair<std::size_t, std::size_t>> pair_keys;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i; j < n; ++j)
+      for (const std::string& key : {names[i] + names[j], names[j] + names[i]}) {
+        const auto [it, inserted] = pair_keys.emplace(key, std::make_pair(i, j));
+        if (!inserted && it->second != std::make_pair(i, j))
+          doc.fail("species", fmt::format("the species names make the [pairs] key '{}' ambiguous ({}{} and {}{}): "
+                                          "rename a species", key, names[it->second.first], names[it->second.second],
+                                          names[i], names[j]));
+      }
+  std::map<std::string, std::string> key_for;  // edmd's parameter names → scene keys
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i; j < n; ++j) {
+      const std::string ij = "pairs." + names[i] + names[j], ji = "pairs." + names[j] + names[i];
+      double eps = i == j ? table.plate[i] : kDefaultCrossRestitution;
+      std::string where = ij;
+      if (i != j && doc.has(ij) && doc.has(ji))
+        doc.fail(ji, fmt::format("{} and {} are the same pair: set it once", ij, ji));
+      if (doc.has(ij)) {
+        eps = doc.number(ij);
+      } else if (doc.has(ji)) {
+        eps = doc.number(ji);
+        where = ji;
+      }
+      table.pair[i][j] = table.pair[j][i] = eps;
+      key_for["restitution.pair." + names[i] + names[j]] = where;
+      key_for["restitution.pair." + names[j] + names[i]] = where;
+    }
+  key_for["gap.H"] = "system.H";
+  key_for["box"] = "system.box";
+  key_for["beads"] = "system.beads";
+  key_for["gravity"] = "system.gravity";
+  key_for["tc"] = "system.tc";
+  key_for["roughness"] = "system.roughness";
+  key_for["initial_speed"] = "system.initial_speed";
+  for (std::size_t s = 0; s < n; ++s) key_for["species." + names[s] + ".count"] = "species." + names[s] + ".beads";
+  doc.validate_with([&] { p.validate(); }, key_for);
+  // Below the default, TC may not cover the chains of collisions that resolve a bead pressed
+  // on a riding one, and their overlap can grow (README, known limits): say so up front.
+  const double safe_tc = edmd::SystemParams{}.tc;  // the default: a 500-scene fuzz all passed at it
+  bool inelastic_pairs = false;
+  for (const auto& row : table.pair)
+    for (const double e : row) inelastic_pairs = inelastic_pairs || e < 1.0;
+  if (p.tc < safe_tc && p.total() > 1 && inelastic_pairs)
+    scene.notes.push_back(fmt::format("note: {}: system.tc = {} is below {}: inelastic beads pressed on one another "
+                                      "may overlap (README, known limits); the invariant checks will say so",
+                                      doc.origin("system.tc"), format_number(p.tc), format_number(safe_tc)));
+
+  // The run.
+  scene.t_end = doc.number("run.t_end");
+  scene.runs = int(doc.integer("run.runs"));
+  const double ci = sweep ? 0.0 : doc.number("run.checkpoint_interval");
+  scene.checkpoint_interval = ci > 0.0 ? ci : scene.t_end / 20.0;
+  scene.write_checkpoints = doc.boolean("run.checkpoints");
+  scene.keep_checkpoint = doc.boolean("run.keep_checkpoint");
+  const std::string ck = doc.string("run.checkpoint");
+  scene.checkpoint = ck.empty() ? scene.output_dir / "checkpoint.bin" : std::filesystem::path(ck);
+  if (!ck.empty() && (ck.back() == '/' || std::filesystem::is_directory(scene.checkpoint)))
+    doc.fail("run.checkpoint", fmt::format("key 'run.checkpoint' = \"{}\" is a directory: allowed a file path", ck));
+  if (scene.write_checkpoints) {
+    // Found before the run, not at its first checkpoint: the nearest existing folder on the
+    // way must be a folder we may write in (nothing is created here).
+    std::error_code ec;
+    std::filesystem::path up = std::filesystem::absolute(scene.checkpoint, ec).parent_path();
+    while (!up.empty() && !std::filesystem::exists(up, ec) && up != up.parent_path()) up = up.parent_path();
+    const char* key = ck.empty() ? "output.dir" : "run.checkpoint";
+    const std::string value = ck.empty() ? scene.output_dir.string() : ck;
+    if (!std::filesystem::is_directory(up, ec))
+      doc.fail(key, fmt::format("key '{}' = \"{}\": the checkpoint cannot be written there ({} is not a folder)", key,
+                                value, up.string()));
+    if (::access(up.c_str(), W_OK) != 0)
+      doc.fail(key, fmt::format("key '{}' = \"{}\": the checkpoint cannot be written there ({}: {})", key, value,
+                                up.string(), std::strerror(errno)));
+  }
+  const double ic = doc.number("run.invariant_checks");
+  scene.invariant_interval = ic > 0.0 ? ic : scene.t_end / 10.0;
+  // Each check or checkpoint visits every bead: more than this many per run is a typo, not
+  // a run (1e-12 would take days), so it is refused before the run starts.
+  constexpr double kMaxPerRun = 1e6;
+  for (const auto& [key, interval] : {std::pair{"run.invariant_checks", ic}, std::pair{"run.checkpoint_interval", ci}})
+    if (interval > 0.0 && scene.t_end / interval > kMaxPerRun)
+      doc.fail_out_of_range(key, format_number(interval),
+                            fmt::format("0 (the default) or >= run.t_end / 1e6 = {:.3g}", scene.t_end / kMaxPerRun));
+  if (doc.has("run.keep_checkpoint") && scene.keep_checkpoint && !scene.write_checkpoints)
+    doc.fail("run.keep_checkpoint", "key 'run.keep_checkpoint' = true needs run.checkpoints = true: no checkpoint is "
+                                    "written to keep");
+  scene.invariant_tolerance = doc.number("run.invariant_tolerance");
+
+  // Observers.
+  if (doc.has("observe.snapshots")) {
+    SnapshotRequest s;
+    s.times = doc.numbers("observe.snapshots.times");
+    s.columns = doc.integer("observe.snapshots.columns");
+    s.figure = read_figure_request(doc, "observe.snapshots");
+    if (s.times.empty()) doc.fail("observe.snapshots.times", "key 'observe.snapshots.times' is empty: give at least one time");
+    if (!std::is_sorted(s.times.begin(), s.times.end()))
+      doc.fail("observe.snapshots.times", "key 'observe.snapshots.times' is out of range: allowed ascending times");
+    if (s.times.back() > scene.t_end) {
+      // A scene's own times must fit its run; a shorter run asked for by a flag, or default
+      // times (e.g. from --observe snapshots), drop those it does not reach (with a note).
+      const bool default_times = !doc.has("observe.snapshots.times");  // not in the file, no flag
+      const std::string t_end_origin = default_times ? "the default observe.snapshots.times with run.t_end"
+                                                     : doc.origin("run.t_end");
+      if (!default_times && t_end_origin.rfind("--", 0) != 0)
+        doc.fail("observe.snapshots.times",
+                 fmt::format("key 'observe.snapshots.times' = {} is out of range: allowed times <= run.t_end = {}",
+                             format_number(s.times.back()), format_number(scene.t_end)));
+      std::vector<std::string> dropped;
+      for (const double t : s.times)
+        if (t > scene.t_end) dropped.push_back(format_number(t));
+      std::erase_if(s.times, [&](double t) { return t > scene.t_end; });
+      scene.notes.push_back(fmt::format("note: {} = {}: snapshots at t = {} dropped{}", t_end_origin,
+                                        format_number(scene.t_end), join(dropped),
+                                        s.times.empty() ? " (no snapshot left: [observe.snapshots] is off)" : ""));
+    }
+    if (!s.times.empty()) scene.snapshots = s;
+  }
+  if (doc.has("observe.collision_angles")) {
+    HistogramRequest h;
+    h.bins = int(doc.integer("observe.collision_angles.bins"));
+    h.start = doc.number("observe.collision_angles.start");
+    h.figure = read_figure_request(doc, "observe.collision_angles");
+    edmd::CollisionAngleOptions o{h.bins, h.start};
+    doc.validate_with([&] { o.validate(); });
+    scene.collision_angles = h;
+  }
+  if (doc.has("observe.plate_phases")) {
+    HistogramRequest h;
+    h.bins = int(doc.integer("observe.plate_phases.bins"));
+    h.start = doc.number("observe.plate_phases.start");
+    h.figure = read_figure_request(doc, "observe.plate_phases");
+    scene.plate_phases = h;
+  }
+  const std::string seg_table = sweep ? "verdict" : "observe.segregation";
+  if (sweep || doc.has(seg_table)) {
+    SegregationRequest r;
+    edmd::SegregationOptions& o = r.options;
+    const auto key = [&](const char* leaf) { return seg_table + "." + leaf; };
+    o.tile = doc.number(key("tile"));
+    // The sweep samples once, at t_end (the verdict's time); simulate on its grid of times.
+    o.interval = sweep ? scene.t_end : doc.number(key("interval"));
+    o.start = sweep ? scene.t_end : doc.number(key("start"));
+    o.end = scene.t_end;
+    o.relabellings = int(doc.integer(key("relabellings")));
+    o.threshold = doc.number(key("threshold"));
+    o.seed = std::uint64_t(doc.integer(key("seed")));
+    if (sweep) {
+      // No mobility windows: only the verdict is asked for. (late_from beyond any run.)
+      o.early_from = 0.0;
+      o.early_to = std::numeric_limits<double>::min();
+      o.late_from = std::numeric_limits<double>::max();
+      r.figure.enabled = false;
+    } else {
+      o.mobility_bins = int(doc.integer(key("mobility_bins")));
+      o.early_from = doc.number(key("early_from"));
+      o.early_to = doc.number(key("early_to"));
+      o.late_from = doc.number(key("late_from"));
+      r.fit_from = doc.number(key("fit_from"));
+      r.figure = read_figure_request(doc, seg_table);
+    }
+    std::map<std::string, std::string> seg_keys;
+    for (const char* leaf : {"tile", "interval", "start", "relabellings", "threshold", "early_from", "early_to",
+                             "late_from", "mobility_bins"})
+      seg_keys[std::string("observe.segregation.") + leaf] = key(leaf);
+    doc.validate_with([&] { o.validate(p.box); }, seg_keys);
+    if (n < 2) doc.fail(sweep ? "species" : seg_table, fmt::format("[{}] needs at least two species", seg_table));
+    // A species without beads makes every verdict "mixed" (and, in a sweep, every
+    // prediction that counts it meaningless).
+    std::size_t with_any = 0;
+    for (std::size_t s = 0; s < n; ++s) with_any += p.counts[s] > 0 ? 1 : 0;
+    for (std::size_t s = 0; s < n; ++s)
+      if (p.counts[s] == 0 && (sweep || with_any < 2)) {
+        const std::string where = doc.has("species." + names[s] + ".beads") ? "species." + names[s] + ".beads"
+                                                                              : "system.beads";
+        doc.fail(where, fmt::format("species {} has no beads ({} = {}): [{}] needs beads of {}", names[s], where,
+                                    where == "system.beads" ? std::to_string(p.total()) : "0", seg_table,
+                                    sweep ? "every species" : "at least two species"));
+      }
+    if (o.start > scene.t_end)
+      doc.fail(key("start"), fmt::format("key '{}' = {} is out of range: allowed <= run.t_end = {}", key("start"),
+                                         format_number(o.start), format_number(scene.t_end)));
+    scene.segregation = r;
+  }
+
+  // Output headers: every key as resolved, and what follows from them.
+  const std::int64_t total = p.total();
+  for (auto& m : doc.effective_values()) {
+    const std::string& k = m.key;
+    if (k == "name") m.value = scene.name;
+    else if (k == "output.dir") m.value = scene.output_dir.string();
+    else if (k == "system.beads") m.value = std::to_string(total);
+    else if (k == "run.checkpoint_interval") m.value = format_number(scene.checkpoint_interval);
+    else if (k == "run.checkpoint") m.value = scene.checkpoint.string();
+    else if (k == "run.invariant_checks") m.value = format_number(scene.invariant_interval);
+    else if (k == "observe.snapshots.times")
+      m.value = scene.snapshots ? format_value(scene.snapshots->times) : "[]";
+    else if (k.rfind("species.", 0) == 0) {
+      const std::string rest = k.substr(8);
+      const std::string sp = rest.substr(0, rest.rfind('.')), leaf = rest.substr(rest.rfind('.') + 1);
+      const std::size_t s = std::size_t(std::find(names.begin(), names.end(), sp) - names.begin());
+      if (s < n) {
+        if (leaf == "restitution") m.value = format_number(table.plate[s]);
+        if (leaf == "beads") m.value = std::to_string(p.counts[s]);
+        if (leaf == "fraction") m.value = format_number(double(p.counts[s]) / double(total));
+      }
+    } else if (k.rfind("pairs.", 0) == 0) {
+      const auto it = pair_keys.find(k.substr(6));
+      if (it == pair_keys.end()) continue;
+      const auto [i, j] = it->second;
+      if (k.substr(6) != names[i] + names[j]) continue;  // BA: listed once, as AB
+      m.value = format_number(table.pair[i][j]);
+    }
+    scene.metadata.push_back(std::move(m));
+  }
+  const double period = p.drive.period();
+  scene.metadata.push_back({"derived.plate_spacing", format_number(p.room + 1.0), "bead diameters"});
+  scene.metadata.push_back(
+      {"derived.area_fraction", format_number(double(total) * std::numbers::pi / 4.0 / (p.box * p.box)), ""});
+  if (!sweep) {
+    scene.metadata.push_back({"derived.period", format_number(period), "time units"});
+    scene.metadata.push_back({"derived.peak_acceleration_over_g",
+                              p.gravity > 0.0 ? format_number(p.drive.peak_acceleration() / p.gravity) : "inf", ""});
+  }
+
+  for (const auto& m : scene.metadata)
+    if (shapes_run(m.key)) scene.fingerprint += m.key + " = " + m.value + "\n";
+  return scene;
+}
+
+}  // namespace syncseg::tools
