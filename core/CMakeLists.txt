@@ -3,7 +3,8 @@ add_library(syncseg_core
   src/params.cpp
   src/contact.cpp
   src/bounce_engine.cpp
-  src/riding.cpp)
+  src/riding.cpp
+  src/ensemble.cpp)
 add_library(syncseg::core ALIAS syncseg_core)
 set_target_properties(syncseg_core PROPERTIES EXPORT_NAME core OUTPUT_NAME syncseg_core
                       POSITION_INDEPENDENT_CODE ON)

@@ -6,6 +6,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)  # phase-diagram runs its points on several threads
 
 # The version stamped into every output header: PROJECT_VERSION plus `git describe`
@@ -25,7 +26,8 @@ endif()
 configure_file(src/cli/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/syncseg/tools/cli/version.hpp @ONLY)
 
 # One library in layers; each layer includes only the layers listed before it (checked by
-# tests/tools/tools_layers_test): cli → io → scene → figures → run → commands.
+# tests/tools/tools_layers_test): cli → io → scene → figures → run → observers → jobs →
+# commands.
 add_library(syncseg_tools STATIC
   # cli/: the program's conventions: errors and exit codes, text, the run's identity, progress.
   src/cli/text.cpp
@@ -34,13 +36,13 @@ add_library(syncseg_tools STATIC
   # io/: file formats: CSV with # headers, JSON, extended XYZ, all-or-nothing output batches.
   src/io/run_info.cpp
   src/io/csv.cpp
-  src/io/json.cpp
   src/io/xyz.cpp
   src/io/output.cpp
   src/io/gnuplot.cpp
   # scene/: the TOML document, the key schema, and each family of subcommands' scene.
   src/scene/schema.cpp
   src/scene/scene_document.cpp
+  src/scene/scene_flags.cpp
   src/scene/bounce_scene.cpp
   src/scene/ps_scene.cpp
   src/scene/simulate_scene.cpp
@@ -48,9 +50,10 @@ add_library(syncseg_tools STATIC
   src/figures/altitude.cpp
   src/figures/regions.cpp
   src/figures/simulate.cpp
-  # run/: carrying simulations through: checkpoints, the dilute-limit ensemble.
-  src/run/ensemble.cpp
+  # run/: carrying simulations through: checkpoints.
   src/run/checkpoint.cpp
+  # jobs/: many independent runs (a sweep's) on threads, with their results collected.
+  src/jobs/jobs.cpp
   # commands/: one file (or folder) per subcommand: flags -> scene -> library -> outputs.
   src/commands/bounce.cpp
   src/commands/window.cpp
@@ -72,7 +75,7 @@ target_include_directories(syncseg_tools
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(syncseg_tools
-  PUBLIC syncseg::core syncseg::ps_analysis syncseg::edmd CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt Threads::Threads
+  PUBLIC syncseg::core syncseg::ps_analysis syncseg::edmd CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE $<BUILD_INTERFACE:syncseg_build_flags>)
 
 add_executable(syncseg src/main.cpp)

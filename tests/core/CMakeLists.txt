@@ -7,3 +7,4 @@ syncseg_add_test(core_bounce_engine_test SOURCES bounce_engine_test.cpp LIBS syn
 syncseg_add_test(core_chatter_test SOURCES chatter_test.cpp LIBS syncseg::core LABELS core)
 syncseg_add_test(core_fig1_test SOURCES fig1_test.cpp LIBS syncseg::core LABELS core)
 syncseg_add_test(core_random_test SOURCES random_test.cpp LIBS syncseg::core LABELS core)
+syncseg_add_test(core_ensemble_test SOURCES ensemble_test.cpp LIBS syncseg::core LABELS core)

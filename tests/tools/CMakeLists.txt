@@ -6,7 +6,8 @@ endif()
 syncseg_add_test(tools_scene_test SOURCES tools_scene_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_csv_test SOURCES tools_csv_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_output_test SOURCES tools_output_test.cpp LIBS syncseg_tools)
-syncseg_add_test(tools_ensemble_test SOURCES tools_ensemble_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_jobs_test SOURCES tools_jobs_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_contact_reference_test SOURCES tools_contact_reference_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_json_test SOURCES tools_json_test.cpp LIBS syncseg_tools)
 
 # The end-to-end test runs the built program; its path comes through a generated header
@@ -29,3 +30,8 @@ add_dependencies(tools_simulate_test syncseg)
 syncseg_add_test(tools_phase_diagram_test SOURCES tools_phase_diagram_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_test syncseg)
+
+# The one-way flow between the libraries and between tools' layers, from the #includes.
+add_test(NAME tools_layers_test
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_check.cmake)
+set_tests_properties(tools_layers_test PROPERTIES LABELS tools)

@@ -13,8 +13,8 @@
 #include <sstream>
 #include <string>
 
-#include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/run_info.hpp"
 
 using namespace syncseg::tools;

@@ -1,4 +1,4 @@
-// The small JSON value of the `--json` reports, and the scene keys added for the
+// The JSON conventions of the `--json` reports, and the scene keys added for the
 // ps_analysis subcommands (lists of numbers, half-open ranges).
 
 #include <catch2/catch.hpp>
@@ -19,35 +19,41 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
 TEST_CASE("JSON: objects keep their order, numbers round-trip, non-finite numbers become null") {
-  Json doc = Json::object();
-  doc.set("b", 0.1).set("a", Json::numbers({1.0, 1e-16, -2.5})).set("text", "quote \" back\\slash\nline");
-  doc.set("nan", std::numeric_limits<double>::quiet_NaN()).set("inf", std::numeric_limits<double>::infinity());
-  doc.set("nested", Json::object().set("flag", true).set("none", Json()).set("list", Json::array()));
-  const std::string text = doc.dump();
-  CHECK_THAT(text, StartsWith("{\n  \"b\": 0.1,\n  \"a\": [1, 1e-16, -2.5],"));
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const Json doc{{"b", 0.1},
+                 {"a", Json::array({1.0, 1e-16, -2.5, 0.1 + 0.2})},
+                 {"text", "quote \" back\\slash\nline"},
+                 {"nan", nan},
+                 {"inf", inf},
+                 {"nested", Json{{"flag", true}, {"none", Json()}, {"list", Json::array()}}}};
+  const std::string text = dump_json(doc);
+  CHECK_THAT(text, StartsWith("{\n  \"b\": 0.1,\n  \"a\": [\n    1.0,\n    1e-16,"));
+  CHECK_THAT(text, Contains("0.30000000000000004"));  // shortest form that reads back, not 0.3
   CHECK_THAT(text, Contains("\"nan\": null"));
   CHECK_THAT(text, Contains("\"inf\": null"));
   CHECK_THAT(text, Contains("\"text\": \"quote \\\" back\\\\slash\\nline\""));
+  CHECK(text.back() == '}');  // no trailing newline: the caller ends the line
 
   const Json back = parse_json(text);
   REQUIRE(back.is_object());
   CHECK(back.size() == 6);
-  CHECK(back.find("b")->as_number() == 0.1);
-  CHECK(back.find("a")->as_array().at(1).as_number() == 1e-16);
-  CHECK(back.find("text")->as_string() == "quote \" back\\slash\nline");
-  CHECK(back.find("nan")->is_null());
-  CHECK(back.find("nested")->find("flag")->as_bool());
-  CHECK(back.find("nested")->find("list")->size() == 0);
-  CHECK(back.find("missing") == nullptr);
+  CHECK(back.begin().key() == "b");  // insertion order, not sorted
+  CHECK(back.at("b").get<double>() == 0.1);
+  CHECK(back.at("a").at(1).get<double>() == 1e-16);
+  CHECK(back.at("a").at(3).get<double>() == 0.1 + 0.2);
+  CHECK(back.at("text").get<std::string>() == "quote \" back\\slash\nline");
+  CHECK(back.at("nan").is_null());
+  CHECK(back.at("nested").at("flag").get<bool>());
+  CHECK(back.at("nested").at("list").empty());
+  CHECK_FALSE(back.contains("missing"));
 }
 
-TEST_CASE("JSON: parse errors name the offset") {
+TEST_CASE("JSON: a malformed document is refused") {
   for (const char* bad : {"{", "[1,]", "{\"a\" 1}", "01", "1.", "\"unterminated", "[1] 2", "nul", "{\"a\":1,}"}) {
     INFO(bad);
-    CHECK_THROWS_AS(parse_json(bad), std::runtime_error);
+    CHECK_THROWS_AS(parse_json(bad), std::exception);
   }
-  CHECK_THROWS_WITH(parse_json("[1, x]"), Contains("offset 4"));
-  CHECK(parse_json(" [ -0, 2.5e3, \"\\u00e9\" ] ").as_array().at(2).as_string() == "\xc3\xa9");
+  CHECK(parse_json(" [ -0, 2.5e3, \"\\u00e9\" ] ").at(2).get<std::string>() == "\xc3\xa9");
 }
 
 namespace {

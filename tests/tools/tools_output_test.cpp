@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "syncseg/tools/cli/progress.hpp"
 #include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/output.hpp"
-#include "syncseg/tools/cli/progress.hpp"
 
 using namespace syncseg::tools;
 namespace fs = std::filesystem;

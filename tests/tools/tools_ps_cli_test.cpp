@@ -14,8 +14,8 @@
 #include <string>
 
 #include "cli_workspace.hpp"
-#include "syncseg/tools/io/json.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
+#include "syncseg/tools/io/json.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -37,14 +37,14 @@ double number_at(const Json& root, std::initializer_list<std::string> path) {
   const Json* j = &root;
   for (const auto& key : path) {
     if (j->is_array()) {
-      j = &j->as_array().at(std::stoul(key));
+      j = &j->at(std::stoul(key));
     } else {
-      j = j->find(key);
-      if (!j) FAIL("missing key " << key);
+      if (!j->contains(key)) FAIL("missing key " << key);
+      j = &j->at(key);
     }
   }
   REQUIRE(j->is_number());
-  return j->as_number();
+  return j->get<double>();
 }
 
 std::size_t data_rows(const std::string& csv) {
@@ -110,28 +110,28 @@ TEST_CASE("window --json parses and carries ps::find_windows' own numbers") {
   INFO(r.err);
   REQUIRE(r.status == 0);
   const Json doc = parse_json(r.out);
-  REQUIRE(doc.find("species"));
-  REQUIRE(doc.find("species")->size() == 1);
-  const Json& a = doc.find("species")->as_array().front();
-  CHECK(a.find("name")->as_string() == "A");
-  CHECK(a.find("window_found")->as_bool());
-  CHECK_FALSE(a.find("attractor")->find("enabled")->as_bool());
+  REQUIRE(doc.contains("species"));
+  REQUIRE(doc.at("species").size() == 1);
+  const Json& a = doc.at("species").front();
+  CHECK(a.at("name").get<std::string>() == "A");
+  CHECK(a.at("window_found").get<bool>());
+  CHECK_FALSE(a.at("attractor").at("enabled").get<bool>());
 
   const auto direct = syncseg::ps::find_windows(syncseg::ps::OrbitParams{});
   REQUIRE(direct.stable);
   CHECK(number_at(a, {"stable", "low", "gamma"}) == direct.stable->low.gamma);
   CHECK(number_at(a, {"stable", "high", "gamma"}) == direct.stable->high.gamma);
   CHECK(number_at(a, {"stable", "high", "error"}) == direct.stable->high.error);
-  REQUIRE(a.find("unique")->size() == direct.unique.size());
+  REQUIRE(a.at("unique").size() == direct.unique.size());
   for (std::size_t k = 0; k < direct.unique.size(); ++k) {
     const std::string i = std::to_string(k);
     CHECK(number_at(a, {"unique", i, "low", "gamma"}) == direct.unique[k].low.gamma);
     CHECK(number_at(a, {"unique", i, "high", "gamma"}) == direct.unique[k].high.gamma);
   }
   CHECK(number_at(a, {"max_error"}) == direct.max_error);
-  CHECK(a.find("stable")->find("low")->find("kind")->as_string() == "fold");
-  CHECK(a.find("stable")->find("high")->find("kind")->as_string() == "period_doubling");
-  CHECK(a.find("unique")->as_array().back().find("high")->find("orbit_branch")->as_string() == "other");
+  CHECK(a.at("stable").at("low").at("kind").get<std::string>() == "fold");
+  CHECK(a.at("stable").at("high").at("kind").get<std::string>() == "period_doubling");
+  CHECK(a.at("unique").back().at("high").at("orbit_branch").get<std::string>() == "other");
   // Every number a script needs is a finite number (JSON has no NaN: a non-finite one would be null).
   for (const char* end : {"low", "high"}) {
     CHECK(std::isfinite(number_at(a, {"stable", end, "orbit", "phi1"})));
@@ -155,9 +155,9 @@ TEST_CASE("window: a range without a window is a message and exit 0") {
   const Result j = ws.run("window --eps 0.5 --gamma-range 0.001,0.04 -q --json");
   REQUIRE(j.status == 0);
   const Json doc = parse_json(j.out);
-  const Json& a = doc.find("species")->as_array().front();
-  CHECK_FALSE(a.find("window_found")->as_bool());
-  CHECK(a.find("stable")->is_null());
+  const Json& a = doc.at("species").front();
+  CHECK_FALSE(a.at("window_found").get<bool>());
+  CHECK(a.at("stable").is_null());
 }
 
 TEST_CASE("window: bad input exits 2 with one line and writes nothing") {
@@ -221,18 +221,18 @@ TEST_CASE("orbit: every period-1 orbit at one Gamma, as text and as JSON") {
   REQUIRE(r.status == 0);
   const Json doc = parse_json(r.out);
   CHECK(number_at(doc, {"parameters", "gamma"}) == 0.1);
-  REQUIRE(doc.find("species")->size() == 2);
-  for (const auto& s : doc.find("species")->as_array()) {
-    CHECK(s.find("stable")->as_number() == 1);
-    for (const auto& o : s.find("orbits")->as_array()) {
-      CHECK(o.find("admissible")->is_bool());
+  REQUIRE(doc.at("species").size() == 2);
+  for (const auto& s : doc.at("species")) {
+    CHECK(s.at("stable").get<double>() == 1);
+    for (const auto& o : s.at("orbits")) {
+      CHECK(o.at("admissible").is_boolean());
       CHECK(number_at(o, {"residual"}) < 1e-12);
       CHECK(number_at(o, {"polish_residual"}) < 1e-12);
       CHECK(std::isfinite(number_at(o, {"D", "1", "0"})));
       CHECK(std::abs(number_at(o, {"det_D_minus_eps4"})) < 1e-12);
       CHECK(std::isfinite(number_at(o, {"multipliers", "max_modulus"})));
       CHECK(std::isfinite(number_at(o, {"orbit", "V"})));
-      if (o.find("stable")->as_bool()) CHECK(number_at(o, {"recovery_time"}) > 0.0);
+      if (o.at("stable").get<bool>()) CHECK(number_at(o, {"recovery_time"}) > 0.0);
     }
   }
   const Result bad = ws.run("orbit --gamma -0.1");

@@ -7,10 +7,10 @@
 #include <fstream>
 #include <string>
 
-#include "syncseg/tools/scene/bounce_scene.hpp"
 #include "syncseg/tools/cli/errors.hpp"
-#include "syncseg/tools/scene/scene_document.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/scene/bounce_scene.hpp"
+#include "syncseg/tools/scene/scene_document.hpp"
 
 using namespace syncseg::tools;
 using Catch::Matchers::Contains;

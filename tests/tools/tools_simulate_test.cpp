@@ -23,9 +23,9 @@
 
 #include "cli_workspace.hpp"
 #include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/cli/text.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
 #include "syncseg/tools/scene/simulate_scene.hpp"
-#include "syncseg/tools/cli/text.hpp"
 
 namespace fs = std::filesystem;
 using namespace syncseg::tools;

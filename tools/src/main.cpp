@@ -4,8 +4,8 @@
 #include <CLI/CLI.hpp>
 
 #include "syncseg/tools/cli/cli.hpp"
-#include "syncseg/tools/io/run_info.hpp"
 #include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/io/run_info.hpp"
 
 int main(int argc, char** argv) {
   using namespace syncseg::tools;

@@ -13,17 +13,18 @@
 
 #include <fmt/format.h>
 
-#include "syncseg/tools/scene/bounce_scene.hpp"
-#include "syncseg/tools/io/csv.hpp"
-#include "syncseg/tools/run/ensemble.hpp"
+#include "syncseg/core/ensemble.hpp"
 #include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/commands.hpp"
 #include "syncseg/tools/figures/altitude.hpp"
+#include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/gnuplot.hpp"
 #include "syncseg/tools/io/output.hpp"
-#include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/tools/scene/bounce_scene.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
-#include "syncseg/tools/commands/commands.hpp"
-#include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/scene/scene_flags.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -33,70 +34,22 @@ const std::vector<std::string> kObservables = {"altitude", "impacts", "phase_spr
 // Flags that override (or, without a scene, supply) scene values.
 struct BounceFlags {
   std::string scene;
-  double gamma = 0, frequency = 0, room = 0, gravity = 0, eps = 0, speed = 0;
-  std::int64_t beads = 0, periods = 0, transient = 0, seed = 0, samples = 0;
-  std::string out, figure_style;
   std::vector<std::string> observe;
   bool quiet = false, scene_keys = false;
-  // Which of the above were given, by the option that gives them.
-  CLI::Option *gamma_opt{}, *frequency_opt{}, *room_opt{}, *gravity_opt{}, *eps_opt{}, *speed_opt{}, *beads_opt{},
-      *periods_opt{}, *transient_opt{}, *seed_opt{}, *samples_opt{}, *out_opt{}, *figure_style_opt{}, *observe_opt{};
+  SceneFlags keys;  ///< the flags that set scene keys
 };
-
-// The option's canonical long name ("--frequency" for -f, --f and --frequency).
-std::string flag_name(const CLI::Option* opt) { return "--" + opt->get_lnames().back(); }
-
-// Flags → scene keys. The document must have been checked once (species names known).
-void apply_flags(SceneDocument& doc, const BounceFlags& f) {
-  auto number = [&](CLI::Option* opt, const char* path, double value) {
-    if (opt->count() > 0) doc.set(path, value, flag_name(opt));
-  };
-  auto integer = [&](CLI::Option* opt, const char* path, std::int64_t value) {
-    if (opt->count() > 0) doc.set(path, value, flag_name(opt));
-  };
-  number(f.gamma_opt, "drive.amplitude", f.gamma);
-  number(f.frequency_opt, "drive.frequency", f.frequency);
-  number(f.room_opt, "gap.H", f.room);
-  number(f.gravity_opt, "gravity", f.gravity);
-  number(f.speed_opt, "initial.speed", f.speed);
-  integer(f.periods_opt, "run.periods", f.periods);
-  integer(f.transient_opt, "run.transient", f.transient);
-  integer(f.seed_opt, "initial.seed", f.seed);
-  integer(f.samples_opt, "observe.altitude.samples_per_period", f.samples);
-  if (f.out_opt->count() > 0) doc.set("output.dir", f.out, flag_name(f.out_opt));
-  if (f.figure_style_opt->count() > 0) doc.set("observe.figure.style", f.figure_style, flag_name(f.figure_style_opt));
-
-  const auto species = doc.entries("species");
-  if (f.eps_opt->count() > 0) {
-    if (species.size() != 1)
-      throw InputError(fmt::format("{}: the scene has {} species ({}): set species.<name>.restitution in the scene",
-                                   flag_name(f.eps_opt), species.size(), join(species)));
-    doc.set("species." + species.front() + ".restitution", f.eps, flag_name(f.eps_opt));
-  }
-  if (f.beads_opt->count() > 0)
-    for (const auto& name : species) doc.set("species." + name + ".beads", f.beads, flag_name(f.beads_opt));
-
-  for (const auto& what : f.observe) {
-    if (std::find(kObservables.begin(), kObservables.end(), what) == kObservables.end()) {
-      const std::string guess = closest_match(what, kObservables);
-      throw InputError(fmt::format("--observe: '{}' is not an observable{}; allowed: {}", what,
-                                   guess.empty() ? "" : " (did you mean '" + guess + "'?)", join(kObservables)));
-    }
-    doc.ensure_table("observe." + what, "--observe");
-  }
-}
 
 // ---- observers that write ------------------------------------------------------------
 
 // Time in time units: periods / f rounds once (periods * T rounds T first: 0.7000000000000001).
-double time_of(const EnsembleSpec& spec, double periods) { return periods / spec.plates.drive.frequency; }
+double time_of(const core::EnsembleSpec& spec, double periods) { return periods / spec.plates.drive.frequency; }
 
-class AltitudeCsv : public EnsembleObserver {
+class AltitudeCsv : public core::EnsembleObserver {
  public:
-  AltitudeCsv(const std::filesystem::path& path, Metadata metadata, const EnsembleSpec& spec, std::int64_t n)
+  AltitudeCsv(const std::filesystem::path& path, Metadata metadata, const core::EnsembleSpec& spec, std::int64_t n)
       : spec_(spec), per_period_(n), csv_(path, with_columns(std::move(metadata)), {"t", "bead", "species", "z"}) {}
   std::int64_t samples_per_period() const override { return per_period_; }
-  void on_sample(const BeadTag& bead, const core::Instant& t, double z) override {
+  void on_sample(const core::BeadTag& bead, const core::Instant& t, double z) override {
     csv_.row(time_of(spec_, t.periods()), bead.index, spec_.species[bead.species].name, z);
   }
   void close() { csv_.close(); }
@@ -107,18 +60,18 @@ class AltitudeCsv : public EnsembleObserver {
                             "(the bottom plate touches a bead centre at z = Gamma sin(omega t), the top at H + Gamma sin(omega t))", ""});
     return m;
   }
-  const EnsembleSpec& spec_;
+  const core::EnsembleSpec& spec_;
   std::int64_t per_period_;
   CsvWriter csv_;
 };
 
-class ImpactsCsv : public EnsembleObserver {
+class ImpactsCsv : public core::EnsembleObserver {
  public:
-  ImpactsCsv(const std::filesystem::path& path, Metadata metadata, const EnsembleSpec& spec)
+  ImpactsCsv(const std::filesystem::path& path, Metadata metadata, const core::EnsembleSpec& spec)
       : spec_(spec),
         csv_(path, with_columns(std::move(metadata)),
              {"t", "phase", "plate", "kind", "v_before", "v_after", "bead", "species"}) {}
-  void on_event(const BeadTag& bead, const core::BounceEvent& e) override {
+  void on_event(const core::BeadTag& bead, const core::BounceEvent& e) override {
     csv_.row(time_of(spec_, e.time.periods()), e.phase(), core::to_string(e.plate),
              core::to_string(e.kind), e.v_before, e.v_after, bead.index, spec_.species[bead.species].name);
   }
@@ -131,12 +84,12 @@ class ImpactsCsv : public EnsembleObserver {
                             "v_before, v_after: bead velocity; bead, species", ""});
     return m;
   }
-  const EnsembleSpec& spec_;
+  const core::EnsembleSpec& spec_;
   CsvWriter csv_;
 };
 
-void write_phase_spread(const std::filesystem::path& path, Metadata metadata, const EnsembleSpec& spec,
-                        const PhaseSpreadByPeriod& spread) {
+void write_phase_spread(const std::filesystem::path& path, Metadata metadata, const core::EnsembleSpec& spec,
+                        const core::PhaseSpreadByPeriod& spread) {
   metadata.push_back({"columns", "period: index from t = 0; t_start: its start time; species; impacts: bottom impacts "
                                  "in the period; mean_phase: circular mean of their plate phases; resultant: mean "
                                  "resultant length R in [0, 1]; spread: circular standard deviation sqrt(-2 ln R); nan in the "
@@ -144,7 +97,7 @@ void write_phase_spread(const std::filesystem::path& path, Metadata metadata, co
   CsvWriter csv(path, metadata, {"period", "t_start", "species", "impacts", "mean_phase", "resultant", "spread"});
   const std::size_t n = spread.species_count();
   for (std::size_t i = 0; i < spread.sums().size(); ++i) {
-    const CircularSum& c = spread.sums()[i];
+    const core::CircularSum& c = spread.sums()[i];
     const std::int64_t period = spread.first_cycle() + std::int64_t(i / n);
     csv.row(period, time_of(spec, double(period)), spec.species[i % n].name, c.count(), c.mean_phase(),
             c.resultant(), c.spread());
@@ -157,9 +110,9 @@ void write_phase_spread(const std::filesystem::path& path, Metadata metadata, co
 // and a gnuplot script of 10^5 trajectories (600 MB) takes minutes. The CSVs keep them all.
 constexpr std::int64_t kMaxDrawnBeads = 64;
 
-class FigureSamples : public EnsembleObserver {
+class FigureSamples : public core::EnsembleObserver {
  public:
-  FigureSamples(const EnsembleSpec& spec, std::int64_t n) : spec_(spec), per_period_(n) {
+  FigureSamples(const core::EnsembleSpec& spec, std::int64_t n) : spec_(spec), per_period_(n) {
     for (std::size_t s = 0; s < spec.species.size(); ++s)
       for (std::int64_t k = 0; k < spec.species[s].beads; ++k) {
         slot_.push_back(k < kMaxDrawnBeads ? std::int64_t(series_.size()) : -1);
@@ -167,14 +120,14 @@ class FigureSamples : public EnsembleObserver {
       }
   }
   std::int64_t samples_per_period() const override { return per_period_; }
-  void on_sample(const BeadTag& bead, const core::Instant& t, double z) override {
+  void on_sample(const core::BeadTag& bead, const core::Instant& t, double z) override {
     const std::int64_t slot = slot_[std::size_t(bead.index)];
     if (slot >= 0) series_[std::size_t(slot)].points.emplace_back(time_of(spec_, t.periods()), z);
   }
   std::vector<AltitudeSeries> take() { return std::move(series_); }
 
  private:
-  const EnsembleSpec& spec_;
+  const core::EnsembleSpec& spec_;
   std::int64_t per_period_;
   std::vector<std::int64_t> slot_;  // per bead: its series, or -1 when not drawn
   std::vector<AltitudeSeries> series_;
@@ -192,8 +145,8 @@ std::string default_title(const BounceScene& scene) {
 
 // ---- summary -------------------------------------------------------------------------
 
-void print_summary(const BounceScene& scene, const EnsembleResult& result, const SpeciesTally& tally) {
-  const EnsembleSpec& e = scene.ensemble;
+void print_summary(const BounceScene& scene, const core::EnsembleResult& result, const core::SpeciesTally& tally) {
+  const core::EnsembleSpec& e = scene.ensemble;
   const auto& p = e.plates;
   fmt::print("{}: {} beads, {} periods recorded after {} transient (Γ = {}, f = {}, H = {}, g = {}; Γω²/g = {:.3g})\n",
              scene.name, e.bead_count(), e.recorded_periods, e.transient_periods, format_number(p.drive.amplitude),
@@ -234,10 +187,11 @@ void run_bounce(const BounceFlags& flags, const Invocation& invocation) {
   }
   SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
   doc.check(bounce_scene_schema());  // the file's own problems first, with its line numbers
-  apply_flags(doc, flags);
+  flags.keys.apply(doc);
+  apply_observe(doc, flags.observe, kObservables);
   doc.check(bounce_scene_schema());  // then the flags' values
   const BounceScene scene = read_bounce_scene(doc);
-  const EnsembleSpec& spec = scene.ensemble;
+  const core::EnsembleSpec& spec = scene.ensemble;
 
   std::optional<std::filesystem::path> gnuplot;
   if (scene.figure) {
@@ -256,10 +210,10 @@ void run_bounce(const BounceFlags& flags, const Invocation& invocation) {
   batch.track_as("bounce " + scene.name);
   std::optional<AltitudeCsv> altitude;
   std::optional<ImpactsCsv> impacts;
-  std::optional<PhaseSpreadByPeriod> spread;
+  std::optional<core::PhaseSpreadByPeriod> spread;
   std::optional<FigureSamples> figure_samples;
-  SpeciesTally tally(spec);
-  std::vector<EnsembleObserver*> observers{&tally};
+  core::SpeciesTally tally(spec);
+  std::vector<core::EnsembleObserver*> observers{&tally};
   std::filesystem::path spread_path;
   if (scene.altitude) observers.push_back(&altitude.emplace(batch.stage("altitude.csv"), metadata, spec,
                                                               scene.altitude->samples_per_period));
@@ -272,10 +226,10 @@ void run_bounce(const BounceFlags& flags, const Invocation& invocation) {
 
   Progress progress(scene.name == "bounce" ? "bounce" : "bounce " + scene.name, double(spec.bead_count() * spec.total_periods()), "bead-periods",
                     ProgressOptions{.quiet = flags.quiet});
-  const EnsembleResult result = run_ensemble(spec, observers, [&](double done) { progress.update(done); });
+  const core::EnsembleResult result = core::run_ensemble(spec, observers, [&](double done) { progress.update(done); });
   progress.finish();
 
-  if (const BeadResult* failed = result.first_failure())
+  if (const core::BeadResult* failed = result.first_failure())
     throw RunError(fmt::format("bead {} (species {}) stopped at t = {}: {}", failed->tag.index,
                                spec.species[failed->tag.species].name,
                                format_number(time_of(spec, failed->final_state.time.periods())),
@@ -327,25 +281,36 @@ void register_bounce(CLI::App& app, const Invocation& invocation) {
       "one-bead run), merging into the n = 1 trajectory (paper Figs. 1 and 2). Flags override the scene; "
       "without a scene, flags and defaults make one. Records only what the scene's [observe] asks for.");
   sub->add_option("scene", flags->scene, "scene file (TOML); see --scene-keys for every key");
-  flags->gamma_opt = sub->add_option("--gamma", flags->gamma, "drive.amplitude: plate amplitude Gamma (bead diameters)");
-  flags->frequency_opt = sub->add_option("-f,--f,--frequency", flags->frequency, "drive.frequency: f (1/time unit)");
-  flags->room_opt = sub->add_option("--H", flags->room, "gap.H: room for a bead centre (bead diameters)");
-  flags->gravity_opt = sub->add_option("--g", flags->gravity, "gravity: g (980: time in s for 1 cm beads)");
-  flags->eps_opt = sub->add_option("--eps", flags->eps,
-                                   "species.<name>.restitution of the scene's only species (A without a scene)");
-  flags->beads_opt = sub->add_option("--beads", flags->beads, "species.<name>.beads: beads of every species");
-  flags->periods_opt = sub->add_option("--periods", flags->periods, "run.periods: periods recorded (after the transient)");
-  flags->transient_opt = sub->add_option("--transient", flags->transient, "run.transient: periods run before recording");
-  flags->seed_opt = sub->add_option("--seed", flags->seed, "initial.seed");
-  flags->speed_opt = sub->add_option("--speed", flags->speed, "initial.speed: initial v uniform in [-speed, speed]");
-  flags->samples_opt = sub->add_option("--samples", flags->samples,
-                                       "observe.altitude.samples_per_period (records the altitude)");
-  flags->observe_opt = sub->add_option("--observe", flags->observe,
-                                       "add observables: altitude, impacts, phase_spread, figure (comma-separated)")
-                           ->delimiter(',');
-  flags->figure_style_opt = sub->add_option("--figure-style", flags->figure_style,
-                                            "observe.figure.style: beads or species (draws the figure)");
-  flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
+  SceneFlags& keys = flags->keys;
+  keys.value<double>(*sub, "--gamma", "drive.amplitude", "plate amplitude Gamma (bead diameters)");
+  keys.value<double>(*sub, "-f,--f,--frequency", "drive.frequency", "f (1/time unit)");
+  keys.value<double>(*sub, "--H", "gap.H", "room for a bead centre (bead diameters)");
+  keys.value<double>(*sub, "--g", "gravity", "g (980: time in s for 1 cm beads)");
+  auto eps = std::make_shared<double>();
+  keys.bind(sub->add_option("--eps", *eps, "species.<name>.restitution of the scene's only species (A without a scene)"),
+            [eps](SceneDocument& doc, const std::string& flag) {
+              const auto species = doc.entries("species");
+              if (species.size() != 1)
+                throw InputError(fmt::format("{}: the scene has {} species ({}): set species.<name>.restitution in "
+                                             "the scene",
+                                             flag, species.size(), join(species)));
+              doc.set("species." + species.front() + ".restitution", *eps, flag);
+            });
+  auto beads = std::make_shared<std::int64_t>();
+  keys.bind(sub->add_option("--beads", *beads, "species.<name>.beads: beads of every species"),
+            [beads](SceneDocument& doc, const std::string& flag) {
+              for (const auto& name : doc.entries("species")) doc.set("species." + name + ".beads", *beads, flag);
+            });
+  keys.value<std::int64_t>(*sub, "--periods", "run.periods", "periods recorded (after the transient)");
+  keys.value<std::int64_t>(*sub, "--transient", "run.transient", "periods run before recording");
+  keys.value<std::int64_t>(*sub, "--seed", "initial.seed", "");
+  keys.value<double>(*sub, "--speed", "initial.speed", "initial v uniform in [-speed, speed]");
+  keys.value<std::int64_t>(*sub, "--samples", "observe.altitude.samples_per_period", "(records the altitude)");
+  sub->add_option("--observe", flags->observe,
+                  "add observables: altitude, impacts, phase_spread, figure (comma-separated)")
+      ->delimiter(',');
+  keys.value<std::string>(*sub, "--figure-style", "observe.figure.style", "beads or species (draws the figure)");
+  keys.value<std::string>(*sub, "--out", "output.dir", "output directory (default out/<scene name>)");
   sub->add_flag("-q,--quiet", flags->quiet, "no progress line on stderr");
   sub->add_flag("--scene-keys", flags->scene_keys, "print every scene key with its type, default and range, and exit");
   sub->callback([flags, &invocation] { run_bounce(*flags, invocation); });

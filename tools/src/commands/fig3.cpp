@@ -18,24 +18,25 @@
 
 #include <fmt/format.h>
 
-#include "syncseg/tools/io/csv.hpp"
-#include "syncseg/tools/cli/errors.hpp"
-#include "syncseg/tools/io/gnuplot.hpp"
-#include "syncseg/tools/io/output.hpp"
-#include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/ps_analysis/basin.hpp"
 #include "syncseg/ps_analysis/phase_histogram.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
-#include "syncseg/tools/scene/ps_scene.hpp"
-#include "syncseg/tools/io/run_info.hpp"
-#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/cli/progress.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/tools/io/gnuplot.hpp"
+#include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/scene/ps_scene.hpp"
 
 namespace syncseg::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using core::kTwoPi;
 
 const TableSpec& fig3_scene_schema() {
   static const TableSpec schema = [] {
@@ -73,29 +74,10 @@ const TableSpec& fig3_scene_schema() {
 }
 
 struct Fig3Flags {
-  std::string scene, out;
-  PhysicsFlags physics;
-  std::vector<double> gamma_range;
-  std::int64_t steps = 0, beads = 0;
-  bool attractor = false, quiet = false, scene_keys = false, no_figure = false;
-  CLI::Option *gamma_range_opt{}, *steps_opt{}, *beads_opt{}, *attractor_opt{}, *out_opt{}, *no_figure_opt{};
+  std::string scene;
+  bool quiet = false, scene_keys = false, no_figure = false;
+  SceneFlags keys;  ///< the flags that set scene keys
 };
-
-void apply_flags(SceneDocument& doc, const Fig3Flags& f) {
-  f.physics.apply(doc);
-  if (f.gamma_range_opt->count() > 0) {
-    const std::string flag = long_flag_name(f.gamma_range_opt);
-    if (f.gamma_range.size() != 2)
-      throw InputError(fmt::format("{}: expected two numbers LOW,HIGH, got {}", flag, f.gamma_range.size()));
-    doc.set("histogram.gamma_low", f.gamma_range[0], flag);
-    doc.set("histogram.gamma_high", f.gamma_range[1], flag);
-  }
-  if (f.steps_opt->count() > 0) doc.set("histogram.gamma_steps", f.steps, long_flag_name(f.steps_opt));
-  if (f.beads_opt->count() > 0) doc.set("histogram.beads", f.beads, long_flag_name(f.beads_opt));
-  if (f.attractor_opt->count() > 0)
-    doc.set("attractor.enabled", f.attractor, f.attractor ? "--attractor" : "--no-attractor");
-  if (f.out_opt->count() > 0) doc.set("output.dir", f.out, long_flag_name(f.out_opt));
-}
 
 // A vertical marker of the figure.
 struct Marker {
@@ -182,7 +164,7 @@ void run_fig3(const Fig3Flags& flags, const Invocation& invocation) {
   }
   SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
   doc.check(fig3_scene_schema());
-  apply_flags(doc, flags);
+  flags.keys.apply(doc);
   doc.check(fig3_scene_schema());
 
   const std::string name = ps_scene_name(doc, "fig3");
@@ -355,17 +337,14 @@ void register_fig3(CLI::App& app, const Invocation& invocation) {
       "against Gamma (ps::phase_histogram), as CSV and a PNG with the predicted windows marked. Flags override the "
       "scene.");
   sub->add_option("scene", flags->scene, "scene file (TOML), e.g. data/scenes/fig3.toml; see --scene-keys");
-  flags->physics.add_to(sub);
-  flags->gamma_range_opt = sub->add_option("--gamma-range", flags->gamma_range,
-                                           "histogram.gamma_low,histogram.gamma_high: the simulated Gamma range")
-                               ->delimiter(',');
-  flags->steps_opt = sub->add_option("--steps", flags->steps, "histogram.gamma_steps: values of Gamma");
-  flags->beads_opt = sub->add_option("--beads", flags->beads, "histogram.beads: initial conditions per Gamma");
-  flags->attractor_opt = sub->add_flag("--attractor,!--no-attractor", flags->attractor,
-                                       "attractor.enabled: also mark the unique-attractor ends");
-  flags->attractor_opt->multi_option_policy(CLI::MultiOptionPolicy::Throw);  // "--attractor --no-attractor": say which
-  flags->no_figure_opt = sub->add_flag("--no-figure", flags->no_figure, "skip the PNG even if the scene asks for it");
-  flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
+  SceneFlags& keys = flags->keys;
+  add_physics_flags(keys, *sub);
+  add_gamma_range_flag(keys, *sub, "histogram", "the simulated Gamma range");
+  keys.value<std::int64_t>(*sub, "--steps", "histogram.gamma_steps", "values of Gamma");
+  keys.value<std::int64_t>(*sub, "--beads", "histogram.beads", "initial conditions per Gamma");
+  keys.toggle(*sub, "--attractor", "--no-attractor", "attractor.enabled", "also mark the unique-attractor ends");
+  sub->add_flag("--no-figure", flags->no_figure, "skip the PNG even if the scene asks for it");
+  keys.value<std::string>(*sub, "--out", "output.dir", "output directory (default out/<scene name>)");
   sub->add_flag("-q,--quiet", flags->quiet, "no progress line on stderr");
   sub->add_flag("--scene-keys", flags->scene_keys, "print every scene key with its type, default and range, and exit");
   sub->callback([flags, &invocation] { run_fig3(*flags, invocation); });

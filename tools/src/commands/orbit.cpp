@@ -14,13 +14,13 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
-#include "syncseg/tools/cli/errors.hpp"
-#include "syncseg/tools/io/json.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
-#include "syncseg/tools/scene/ps_scene.hpp"
-#include "syncseg/tools/io/run_info.hpp"
-#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/cli/errors.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/io/json.hpp"
+#include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/scene/ps_scene.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -50,11 +50,8 @@ const TableSpec& orbit_scene_schema() {
 
 struct OrbitFlags {
   std::string scene;
-  PhysicsFlags physics;
-  double gamma = 0.0;
-  std::int64_t grid = 0;
   bool json = false, quiet = false, scene_keys = false;
-  CLI::Option *gamma_opt{}, *grid_opt{};
+  SceneFlags keys;  ///< the flags that set scene keys
 };
 
 struct SpeciesOrbits {
@@ -67,24 +64,22 @@ struct SpeciesOrbits {
 Json orbit_info_json(const ps::OrbitInfo& info, const ps::OrbitParams& p) {
   const auto& a = info.admissibility;
   Json D = Json::array();
-  for (int i = 0; i < 2; ++i) D.push(Json::numbers({info.D(i, 0), info.D(i, 1)}));
-  return Json::object()
-      .set("orbit", orbit_json(info.orbit))
-      .set("admissible", info.admissible())
-      .set("stable", info.stable())
-      .set("admissibility", Json::object()
-                                .set("approach_bottom", a.approach_bottom)
-                                .set("approach_top", a.approach_top)
-                                .set("clearance", a.clearance)
-                                .set("solver_agrees", a.solver_agrees))
-      .set("D", std::move(D))
-      .set("det_D_minus_eps4", info.D.determinant() - std::pow(p.restitution, 4))
-      .set("multipliers", multipliers_json(info.multipliers, p.period()))
-      .set("recovery_time", info.recovery_time)
-      .set("residual", info.residual)
-      .set("polish_residual", info.polish_residual >= 0.0 ? Json(info.polish_residual) : Json())
-      .set("polish_shift", info.polish_shift)
-      .set("symmetric_line", info.symmetric_line);
+  for (int i = 0; i < 2; ++i) D.push_back(Json::array({info.D(i, 0), info.D(i, 1)}));
+  return Json{{"orbit", orbit_json(info.orbit)},
+      {"admissible", info.admissible()},
+      {"stable", info.stable()},
+      {"admissibility", Json{{"approach_bottom", a.approach_bottom},
+    {"approach_top", a.approach_top},
+    {"clearance", a.clearance},
+    {"solver_agrees", a.solver_agrees}}},
+      {"D", std::move(D)},
+      {"det_D_minus_eps4", info.D.determinant() - std::pow(p.restitution, 4)},
+      {"multipliers", multipliers_json(info.multipliers, p.period())},
+      {"recovery_time", info.recovery_time},
+      {"residual", info.residual},
+      {"polish_residual", info.polish_residual >= 0.0 ? Json(info.polish_residual) : Json()},
+      {"polish_shift", info.polish_shift},
+      {"symmetric_line", info.symmetric_line}};
 }
 
 void print_text(const std::string& name, double gamma, const ps::OrbitParams& base, const std::vector<SpeciesOrbits>& all) {
@@ -132,9 +127,7 @@ void run_orbit(const OrbitFlags& flags, const Invocation& /*invocation*/) {
   }
   SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
   doc.check(orbit_scene_schema());
-  flags.physics.apply(doc);
-  if (flags.gamma_opt->count() > 0) doc.set("drive.amplitude", flags.gamma, long_flag_name(flags.gamma_opt));
-  if (flags.grid_opt->count() > 0) doc.set("solver.grid", flags.grid, long_flag_name(flags.grid_opt));
+  flags.keys.apply(doc);
   doc.check(orbit_scene_schema());
 
   const std::string name = ps_scene_name(doc, "orbit");
@@ -169,30 +162,27 @@ void run_orbit(const OrbitFlags& flags, const Invocation& /*invocation*/) {
   Json list = Json::array();
   for (const auto& s : all) {
     Json orbits = Json::array();
-    for (const auto& o : s.set.orbits) orbits.push(orbit_info_json(o, s.params));
-    list.push(Json::object()
-                  .set("name", s.species.name)
-                  .set("restitution", s.species.restitution)
-                  .set("solutions", s.set.orbits.size())
-                  .set("admissible", s.set.admissible_count())
-                  .set("stable", s.set.stable_count())
-                  .set("max_residual", s.set.max_residual)
-                  .set("family_evaluations", s.set.family_evaluations)
-                  .set("orbits", std::move(orbits))
-                  .set("seconds", s.seconds));
+    for (const auto& o : s.set.orbits) orbits.push_back(orbit_info_json(o, s.params));
+    list.push_back(Json{{"name", s.species.name},
+        {"restitution", s.species.restitution},
+        {"solutions", s.set.orbits.size()},
+        {"admissible", s.set.admissible_count()},
+        {"stable", s.set.stable_count()},
+        {"max_residual", s.set.max_residual},
+        {"family_evaluations", s.set.family_evaluations},
+        {"orbits", std::move(orbits)},
+        {"seconds", s.seconds}});
   }
-  const Json doc_json = Json::object()
-                            .set("program", "syncseg " + program_version())
-                            .set("command", "orbit")
-                            .set("name", name)
-                            .set("parameters", Json::object()
-                                                   .set("gamma", gamma)
-                                                   .set("H", base.room)
-                                                   .set("f", base.frequency)
-                                                   .set("g", base.gravity)
-                                                   .set("gamma_omega2_over_g", peak_acceleration_over_g(base, gamma)))
-                            .set("species", std::move(list));
-  std::cout << doc_json.dump() << std::endl;
+  const Json doc_json = Json{{"program", "syncseg " + program_version()},
+      {"command", "orbit"},
+      {"name", name},
+      {"parameters", Json{{"gamma", gamma},
+    {"H", base.room},
+    {"f", base.frequency},
+    {"g", base.gravity},
+    {"gamma_omega2_over_g", peak_acceleration_over_g(base, gamma)}}},
+      {"species", std::move(list)}};
+  std::cout << dump_json(doc_json) << std::endl;
 }
 
 }  // namespace
@@ -205,9 +195,9 @@ void register_orbit(CLI::App& app, const Invocation& invocation) {
       "the residuals of the orbit equations (also after GSL's polish) and the recovery time tau1. Flags override "
       "the scene.");
   sub->add_option("scene", flags->scene, "scene file (TOML), e.g. data/scenes/orbit.toml; see --scene-keys");
-  flags->gamma_opt = sub->add_option("--gamma", flags->gamma, "drive.amplitude: plate amplitude Gamma (bead diameters)");
-  flags->physics.add_to(sub);
-  flags->grid_opt = sub->add_option("--grid", flags->grid, "solver.grid: samples of Gamma(T1)");
+  flags->keys.value<double>(*sub, "--gamma", "drive.amplitude", "plate amplitude Gamma (bead diameters)");
+  add_physics_flags(flags->keys, *sub);
+  flags->keys.value<std::int64_t>(*sub, "--grid", "solver.grid", "samples of Gamma(T1)");
   sub->add_flag("--json", flags->json, "print a JSON document on stdout instead of the text report");
   sub->add_flag("-q,--quiet", flags->quiet, "accepted for symmetry with the other subcommands (the run is short)");
   sub->add_flag("--scene-keys", flags->scene_keys, "print every scene key with its type, default and range, and exit");

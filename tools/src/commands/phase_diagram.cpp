@@ -23,44 +23,42 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <numbers>
 #include <optional>
-#include <system_error>
 #include <string>
-#include <thread>
 #include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
 
-#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/edmd/observers/segregation.hpp"
 #include "syncseg/edmd/simulation.hpp"
+#include "syncseg/ps_analysis/window_map.hpp"
 #include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/figures/regions.hpp"
+#include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/gnuplot.hpp"
 #include "syncseg/tools/io/output.hpp"
-#include "syncseg/tools/cli/progress.hpp"
-#include "syncseg/ps_analysis/window_map.hpp"
-#include "syncseg/tools/scene/ps_scene.hpp"
-#include "syncseg/tools/figures/regions.hpp"
 #include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/jobs/jobs.hpp"
+#include "syncseg/tools/run/checkpoint.hpp"
+#include "syncseg/tools/scene/ps_scene.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
 #include "syncseg/tools/scene/scene_keys.hpp"
-#include "syncseg/tools/run/checkpoint.hpp"
 #include "syncseg/tools/scene/simulate_scene.hpp"
-#include "syncseg/tools/commands/commands.hpp"
-#include "syncseg/tools/cli/text.hpp"
 
 namespace syncseg::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using core::kNaN;
 const std::vector<std::string> kOutputs = {"figure"};
 constexpr double kMaxGridValues = 10000;  // per axis: more is a typo (each point is a simulation)
-constexpr std::int64_t kMaxJobs = 256;
 // The checkpoint's own format (inside write_checkpoint_file's frame).
 constexpr std::uint32_t kSweepCheckpointFormat = 1;
 // Relative distance below t_end within which a chunk's end is t_end (a few ulps, far less
@@ -108,29 +106,12 @@ std::shared_ptr<const TableSpec> phase_diagram_schema(const std::vector<std::str
 }
 
 struct PhaseFlags {
-  std::string scene, out;
-  bool resume = false, keep_checkpoint = false, no_figures = false, quiet = false, scene_keys = false;
-  double t_end = 0;
-  std::int64_t runs = 0, seed = 0, beads = 0, jobs = 0;
-  std::vector<double> frequencies, amplitudes;
+  std::string scene;
+  bool resume = false, no_figures = false, quiet = false, scene_keys = false;
+  std::int64_t jobs = 0;
   std::vector<std::string> observe;
-  CLI::Option *t_end_opt{}, *runs_opt{}, *seed_opt{}, *beads_opt{}, *out_opt{}, *keep_opt{}, *f_opt{}, *gamma_opt{};
+  SceneFlags keys;  ///< the flags that set scene keys
 };
-
-void apply_flags(SceneDocument& doc, const PhaseFlags& f) {
-  auto set = [&](CLI::Option* opt, const char* path, auto value) {
-    if (opt->count() > 0) doc.set(path, value, long_flag_name(opt));
-  };
-  set(f.t_end_opt, "run.t_end", f.t_end);
-  set(f.runs_opt, "run.runs", f.runs);
-  set(f.seed_opt, "system.seed", f.seed);
-  set(f.beads_opt, "system.beads", f.beads);
-  set(f.f_opt, "grid.frequencies", f.frequencies);
-  set(f.gamma_opt, "grid.amplitudes", f.amplitudes);
-  if (f.out_opt->count() > 0) doc.set("output.dir", f.out, long_flag_name(f.out_opt));
-  if (f.keep_opt->count() > 0) doc.set("run.keep_checkpoint", true, long_flag_name(f.keep_opt));
-  apply_observe(doc, f.observe, kOutputs);
-}
 
 // ---- the sweep's tasks and their results -----------------------------------------------
 
@@ -551,7 +532,8 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   }
   SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
   doc.check(*schema);
-  apply_flags(doc, flags);
+  flags.keys.apply(doc);
+  apply_observe(doc, flags.observe, kOutputs);
   doc.check(*schema);
   const SimulateScene scene = read_simulate_scene(doc, SceneFlavour::PhaseDiagram);
   std::vector<std::string> names;  // in the scene's order: the prediction's first species is names[0]
@@ -568,8 +550,8 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
       doc.validate_with([&] { p.validate(); }, {{"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
                                                 {"drive.amplitude", fmt::format("grid.amplitudes[{}]", j)}});
     }
-  if (flags.jobs < 0 || flags.jobs > kMaxJobs)
-    throw InputError(fmt::format("--jobs: {} is out of range: allowed 0 (every core) to {}", flags.jobs, kMaxJobs));
+  const ThreadJobsOptions job_options{.threads = flags.jobs};
+  job_options.validate();
   const double sweep_runs = double(frequencies.size()) * double(amplitudes.size()) * double(scene.runs);
   if (sweep_runs > kMaxSweepRuns)
     doc.fail("run.runs", fmt::format("{} frequencies x {} amplitudes x {} runs = {:.3g} runs: allowed at most {:.3g} "
@@ -668,66 +650,46 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
         if (results.count(t.key())) ++reused;
         else todo.push_back(t);
       }
-  const std::size_t hardware = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t jobs = std::max<std::size_t>(
-      1, std::min<std::size_t>(flags.jobs > 0 ? std::size_t(flags.jobs) : hardware, todo.size()));
   if (reused > 0)
     std::cerr << fmt::format("resumed: {} of {} runs from {}\n", reused, reused + todo.size(), scene.checkpoint.string());
 
   const auto t0 = Clock::now();
-  std::mutex mutex;  // guards results, the progress line, the checkpoint and `failure`
   Progress progress(fmt::format("phase-diagram {}", scene.name), double(todo.size()) * scene.t_end,
                     "simulated time units", ProgressOptions{.quiet = flags.quiet});
-  double done = 0.0;
-  std::exception_ptr failure;
-  std::atomic<bool> stop{false};
-  std::atomic<std::size_t> next{0};
+  double done = 0.0;  // simulated time, under the jobs' lock like results and the checkpoint
   std::int64_t checkpoints_written = 0;
   // The checkpoint holds every finished run and is rewritten whole: at most every
   // kCheckpointSeconds (a kill loses at most the runs of that long), and at the end.
   Clock::time_point last_write{};
   bool unwritten = false;
-  auto write_checkpoint = [&] {  // with `mutex` held
+  auto write_checkpoint = [&] {  // under the jobs' lock, or after them
     write_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram, checkpoint_payload(fingerprint, results));
     ++checkpoints_written;
     last_write = Clock::now();
     unwritten = false;
   };
-  auto worker = [&] {
-    while (!stop.load()) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= todo.size()) return;
-      try {
-        const std::optional<RunResult> r = run_task(scene, todo[i], [&](double dt) {
-          const std::lock_guard lock(mutex);
-          done += dt;
-          progress.update(done);
-        }, stop);
-        if (!r) return;  // abandoned: another run failed
-        const std::lock_guard lock(mutex);
-        results.emplace(r->key(), *r);
-        unwritten = true;
-        if (scene.write_checkpoints && Clock::now() - last_write >= std::chrono::duration<double>(kCheckpointSeconds))
-          write_checkpoint();
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-        stop = true;
-        return;
-      }
-    }
-  };
-  {
-    std::vector<std::jthread> threads;
-    for (std::size_t k = 1; k < jobs; ++k) {
-      try {
-        threads.emplace_back(worker);
-      } catch (const std::system_error& e) {  // the system refuses more threads: go on with those started
-        std::cerr << fmt::format("note: --jobs: only {} of {} threads could be started ({})\n", k, jobs, e.what());
-        break;
-      }
-    }
-    worker();
+  std::vector<std::optional<RunResult>> finished(todo.size());
+  ThreadJobs jobs(job_options);
+  std::exception_ptr failure;
+  try {
+    jobs.run(
+        todo.size(),
+        [&](std::size_t i, const JobContext& context) {
+          finished[i] = run_task(scene, todo[i], [&](double dt) {
+            const JobLock lock(context.shared);
+            done += dt;
+            progress.update(done);
+          }, context.stop);
+          return finished[i].has_value();
+        },
+        [&](std::size_t i) {
+          results.emplace(finished[i]->key(), *finished[i]);
+          unwritten = true;
+          if (scene.write_checkpoints && Clock::now() - last_write >= std::chrono::duration<double>(kCheckpointSeconds))
+            write_checkpoint();
+        });
+  } catch (...) {
+    failure = std::current_exception();
   }
   progress.finish();
   if (unwritten && scene.write_checkpoints) {
@@ -824,7 +786,7 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
     fmt::print("  runs: none simulated, all {} from the checkpoint\n", reused);
   else
     fmt::print("  runs: {} simulated in {} on {} thread{} ({:.3g} s of run time each on average){}\n", todo.size(),
-               format_duration(wall), jobs, jobs == 1 ? "" : "s", run_wall / double(todo.size()),
+               format_duration(wall), jobs.parallelism(), jobs.parallelism() == 1 ? "" : "s", run_wall / double(todo.size()),
                reused > 0 ? fmt::format(", {} from the checkpoint", reused) : "");
   fmt::print("  invariant checks: {} passed (tolerance {}; deepest overlap {:.3g}, deepest plate penetration {:.3g}); "
              "{} collisions made elastic by TC\n",
@@ -848,19 +810,19 @@ void register_phase_diagram(CLI::App& app, const Invocation& invocation) {
       "level). Runs in parallel (--jobs); checkpointed as runs finish (--resume reuses finished runs).");
   sub->add_option("scene", flags->scene, "scene file (TOML), e.g. data/scenes/fig7.toml; see --scene-keys");
   sub->add_flag("--resume", flags->resume, "reuse the finished runs in the scene's checkpoint (run.checkpoint)");
-  flags->keep_opt = sub->add_flag("--keep-checkpoint", flags->keep_checkpoint,
-                                  "run.keep_checkpoint = true (the default): keep the checkpoint (every finished "
-                                  "run) after the sweep");
+  SceneFlags& keys = flags->keys;
+  keys.flag(*sub, "--keep-checkpoint", "run.keep_checkpoint",
+            "= true (the default): keep the checkpoint (every finished run) after the sweep");
   sub->add_option("--jobs", flags->jobs, "threads running points at once (0: one per core; the results are the same)");
-  flags->f_opt = sub->add_option("--frequencies", flags->frequencies, "grid.frequencies (comma-separated)")->delimiter(',');
-  flags->gamma_opt = sub->add_option("--amplitudes", flags->amplitudes, "grid.amplitudes (comma-separated)")->delimiter(',');
-  flags->t_end_opt = sub->add_option("--t-end", flags->t_end, "run.t_end: simulated time of each run");
-  flags->runs_opt = sub->add_option("--runs", flags->runs, "run.runs: independent seeds per point");
-  flags->seed_opt = sub->add_option("--seed", flags->seed, "system.seed: seed of the first run of every point");
-  flags->beads_opt = sub->add_option("--beads", flags->beads, "system.beads: total beads (shared by fraction)");
+  keys.value<std::vector<double>>(*sub, "--frequencies", "grid.frequencies", "(comma-separated)");
+  keys.value<std::vector<double>>(*sub, "--amplitudes", "grid.amplitudes", "(comma-separated)");
+  keys.value<double>(*sub, "--t-end", "run.t_end", "simulated time of each run");
+  keys.value<std::int64_t>(*sub, "--runs", "run.runs", "independent seeds per point");
+  keys.value<std::int64_t>(*sub, "--seed", "system.seed", "seed of the first run of every point");
+  keys.value<std::int64_t>(*sub, "--beads", "system.beads", "total beads (shared by fraction)");
   sub->add_option("--observe", flags->observe, "add outputs: figure")->delimiter(',');
   sub->add_flag("--no-figures", flags->no_figures, "skip the PNG (and the need for gnuplot)");
-  flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
+  keys.value<std::string>(*sub, "--out", "output.dir", "output directory (default out/<scene name>)");
   sub->add_flag("-q,--quiet", flags->quiet, "no progress line on stderr");
   sub->add_flag("--scene-keys", flags->scene_keys, "print every scene key with its type, default and range, and exit");
   sub->callback([flags, &invocation] { run_phase_diagram(*flags, invocation); });

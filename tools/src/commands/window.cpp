@@ -18,24 +18,25 @@
 
 #include <fmt/format.h>
 
-#include "syncseg/tools/io/csv.hpp"
-#include "syncseg/tools/cli/errors.hpp"
-#include "syncseg/tools/io/json.hpp"
-#include "syncseg/tools/io/output.hpp"
-#include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/ps_analysis/basin.hpp"
 #include "syncseg/ps_analysis/closed_forms.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
-#include "syncseg/tools/scene/ps_scene.hpp"
-#include "syncseg/tools/io/run_info.hpp"
-#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/cli/progress.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/tools/io/json.hpp"
+#include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/scene/ps_scene.hpp"
 
 namespace syncseg::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using core::kNaN;
 
 const TableSpec& window_scene_schema() {
   static const TableSpec schema = [] {
@@ -50,12 +51,8 @@ const TableSpec& window_scene_schema() {
 
 struct WindowFlags {
   std::string scene;
-  PhysicsFlags physics;
-  GammaRangeFlag range;
-  bool attractor = true;
-  bool json = false, csv = false, quiet = false, scene_keys = false;
-  std::string out;
-  CLI::Option *attractor_opt{}, *csv_opt{}, *out_opt{};
+  bool json = false, quiet = false, scene_keys = false;
+  SceneFlags keys;  ///< the flags that set scene keys
 };
 
 struct SpeciesResult {
@@ -102,14 +99,6 @@ struct WindowRun {
   std::vector<SpeciesResult> species;
   double seconds = 0.0;
 };
-
-void apply_flags(SceneDocument& doc, const WindowFlags& f) {
-  f.physics.apply(doc);
-  f.range.apply(doc);
-  if (f.attractor_opt->count() > 0) doc.set("attractor.enabled", f.attractor, f.attractor ? "--attractor" : "--no-attractor");
-  if (f.csv_opt->count() > 0) doc.set("output.csv", true, "--csv");
-  if (f.out_opt->count() > 0) doc.set("output.dir", f.out, long_flag_name(f.out_opt));
-}
 
 // ---- text report ---------------------------------------------------------------------
 
@@ -182,73 +171,65 @@ void print_text(const WindowRun& run) {
 Json species_json(const SpeciesResult& r, const AttractorRequest& request) {
   const auto& w = r.windows;
   Json unique = Json::array();
-  for (const auto& u : w.unique) unique.push(interval_json(u, r.params));
-  Json attractor = Json::object().set("enabled", r.attractor.has_value());
+  for (const auto& u : w.unique) unique.push_back(interval_json(u, r.params));
+  Json attractor = Json{{"enabled", r.attractor.has_value()}};
   if (r.attractor) {
     Json intervals = Json::array();
     for (const auto& iv : r.attractor->intervals)
-      intervals.push(Json::object()
-                         .set("low", iv.low)
-                         .set("high", iv.high)
-                         .set("resolution", iv.resolution)
-                         .set("below", iv.low_reason)
-                         .set("above", iv.high_reason));
-    attractor.set("intervals", std::move(intervals))
-        .set("basin_checks", r.attractor->basin_checks)
-        .set("initial_conditions_per_check", request.samples())
-        .set("seconds", r.attractor_seconds);
+      intervals.push_back(Json{{"low", iv.low},
+          {"high", iv.high},
+          {"resolution", iv.resolution},
+          {"below", iv.low_reason},
+          {"above", iv.high_reason}});
+    attractor["intervals"] = std::move(intervals);
+    attractor["basin_checks"] = r.attractor->basin_checks;
+    attractor["initial_conditions_per_check"] = request.samples();
+    attractor["seconds"] = r.attractor_seconds;
   }
   Json pieces = Json::array();
   for (const auto& p : w.pieces)
-    pieces.push(Json::object()
-                    .set("low", p.low.gamma)
-                    .set("high", p.high.gamma)
-                    .set("low_kind", kind_code(p.low.kind))
-                    .set("high_kind", kind_code(p.high.kind))
-                    .set("primary", p.primary)
-                    .set("symmetric_line", p.symmetric_line));
-  return Json::object()
-      .set("name", r.species.name)
-      .set("restitution", r.species.restitution)
-      .set("window_found", w.stable.has_value())
-      .set("stable", w.stable ? interval_json(*w.stable, r.params) : Json())
-      .set("unique", std::move(unique))
-      .set("attractor", std::move(attractor))
-      .set("closed_form", Json::object()
-                              .set("sigma", r.closed.sigma)
-                              .set("gamma_min", r.closed.gamma_min)
-                              .set("gamma_max", r.closed.gamma_max)
-                              .set("relative_difference",
-                                   Json::object()
-                                       .set("gamma_min_vs_stable_low", r.rel_gamma_min())
-                                       .set("gamma_max_vs_unique_high", r.rel_gamma_max_unique())
-                                       .set("gamma_max_vs_stable_high", r.rel_gamma_max_stable())))
-      .set("error", r.window_error())
-      .set("max_error", w.max_error)
-      .set("pieces", std::move(pieces))
-      .set("orbit_evaluations", w.orbit_evaluations)
-      .set("seconds", r.window_seconds);
+    pieces.push_back(Json{{"low", p.low.gamma},
+        {"high", p.high.gamma},
+        {"low_kind", kind_code(p.low.kind)},
+        {"high_kind", kind_code(p.high.kind)},
+        {"primary", p.primary},
+        {"symmetric_line", p.symmetric_line}});
+  return Json{{"name", r.species.name},
+      {"restitution", r.species.restitution},
+      {"window_found", w.stable.has_value()},
+      {"stable", w.stable ? interval_json(*w.stable, r.params) : Json()},
+      {"unique", std::move(unique)},
+      {"attractor", std::move(attractor)},
+      {"closed_form", Json{{"sigma", r.closed.sigma},
+    {"gamma_min", r.closed.gamma_min},
+    {"gamma_max", r.closed.gamma_max},
+    {"relative_difference", Json{{"gamma_min_vs_stable_low", r.rel_gamma_min()},
+    {"gamma_max_vs_unique_high", r.rel_gamma_max_unique()},
+    {"gamma_max_vs_stable_high", r.rel_gamma_max_stable()}}}}},
+      {"error", r.window_error()},
+      {"max_error", w.max_error},
+      {"pieces", std::move(pieces)},
+      {"orbit_evaluations", w.orbit_evaluations},
+      {"seconds", r.window_seconds}};
 }
 
 Json run_json(const WindowRun& run, const std::vector<std::filesystem::path>& written) {
   Json species = Json::array();
-  for (const auto& r : run.species) species.push(species_json(r, run.attractor));
+  for (const auto& r : run.species) species.push_back(species_json(r, run.attractor));
   Json outputs = Json::array();
-  for (const auto& p : written) outputs.push(p.string());
-  return Json::object()
-      .set("program", "syncseg " + program_version())
-      .set("command", "window")
-      .set("name", run.name)
-      .set("description", run.description)
-      .set("parameters", Json::object()
-                             .set("H", run.base.room)
-                             .set("f", run.base.frequency)
-                             .set("g", run.base.gravity)
-                             .set("gamma_low", run.options.gamma_low)
-                             .set("gamma_high", run.options.gamma_high))
-      .set("species", std::move(species))
-      .set("seconds", run.seconds)
-      .set("outputs", std::move(outputs));
+  for (const auto& p : written) outputs.push_back(p.string());
+  return Json{{"program", "syncseg " + program_version()},
+      {"command", "window"},
+      {"name", run.name},
+      {"description", run.description},
+      {"parameters", Json{{"H", run.base.room},
+    {"f", run.base.frequency},
+    {"g", run.base.gravity},
+    {"gamma_low", run.options.gamma_low},
+    {"gamma_high", run.options.gamma_high}}},
+      {"species", std::move(species)},
+      {"seconds", run.seconds},
+      {"outputs", std::move(outputs)}};
 }
 
 // ---- CSV -----------------------------------------------------------------------------
@@ -312,7 +293,7 @@ void run_window(const WindowFlags& flags, const Invocation& invocation) {
   }
   SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
   doc.check(window_scene_schema());
-  apply_flags(doc, flags);
+  flags.keys.apply(doc);
   doc.check(window_scene_schema());
 
   WindowRun run;
@@ -369,7 +350,7 @@ void run_window(const WindowFlags& flags, const Invocation& invocation) {
     written = batch.commit();
   }
   if (flags.json) {
-    std::cout << run_json(run, written).dump() << std::endl;
+    std::cout << dump_json(run_json(run, written)) << std::endl;
   } else {
     print_text(run);
     for (const auto& p : written) fmt::print("wrote {}\n", p.string());
@@ -386,13 +367,12 @@ void register_window(CLI::App& app, const Invocation& invocation) {
       "of its boundary condition, error ~1e-16) and unique attractor (a bisected basin check), with the paper's "
       "closed forms, the mechanism at each end, and the orbit and multipliers there. Flags override the scene.");
   sub->add_option("scene", flags->scene, "scene file (TOML), e.g. data/scenes/paper.toml; see --scene-keys");
-  flags->physics.add_to(sub);
-  flags->range.add_to(sub);
-  flags->attractor_opt = sub->add_flag("--attractor,!--no-attractor", flags->attractor,
-                                       "attractor.enabled: compute the unique-attractor level (default on)");
-  flags->attractor_opt->multi_option_policy(CLI::MultiOptionPolicy::Throw);  // "--attractor --no-attractor": say which
-  flags->csv_opt = sub->add_flag("--csv", flags->csv, "output.csv: also write <output.dir>/windows.csv");
-  flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
+  add_physics_flags(flags->keys, *sub);
+  add_gamma_range_flag(flags->keys, *sub, "window", "the searched Gamma range");
+  flags->keys.toggle(*sub, "--attractor", "--no-attractor", "attractor.enabled",
+                     "compute the unique-attractor level (default on)");
+  flags->keys.flag(*sub, "--csv", "output.csv", "also write <output.dir>/windows.csv");
+  flags->keys.value<std::string>(*sub, "--out", "output.dir", "output directory (default out/<scene name>)");
   sub->add_flag("--json", flags->json, "print a JSON document on stdout instead of the text report");
   sub->add_flag("-q,--quiet", flags->quiet, "no progress line on stderr");
   sub->add_flag("--scene-keys", flags->scene_keys, "print every scene key with its type, default and range, and exit");

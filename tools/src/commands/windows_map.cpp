@@ -18,23 +18,24 @@
 
 #include <fmt/format.h>
 
-#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/core/constants.hpp"
+#include "syncseg/ps_analysis/window_map.hpp"
 #include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/figures/regions.hpp"
+#include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/gnuplot.hpp"
 #include "syncseg/tools/io/output.hpp"
-#include "syncseg/tools/cli/progress.hpp"
-#include "syncseg/tools/figures/regions.hpp"
-#include "syncseg/ps_analysis/window_map.hpp"
-#include "syncseg/tools/scene/ps_scene.hpp"
 #include "syncseg/tools/io/run_info.hpp"
-#include "syncseg/tools/commands/commands.hpp"
-#include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/scene/ps_scene.hpp"
 
 namespace syncseg::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using core::kNaN;
 const std::vector<std::string> kObservables = {"figure", "closed_form_error"};
 constexpr double kMaxAxisValues = 1e5;
 
@@ -78,41 +79,10 @@ const TableSpec& map_scene_schema() {
 
 struct MapFlags {
   std::string scene;
-  PhysicsFlags physics;
-  GammaRangeFlag range;
-  std::string axis, spacing, out;
-  std::vector<double> values, axis_range;
   std::vector<std::string> observe;
   bool quiet = false, scene_keys = false;
-  CLI::Option *axis_opt{}, *spacing_opt{}, *values_opt{}, *axis_range_opt{}, *out_opt{}, *observe_opt{};
+  SceneFlags keys;  ///< the flags that set scene keys
 };
-
-void apply_flags(SceneDocument& doc, const MapFlags& f) {
-  f.physics.apply(doc);
-  f.range.apply(doc);
-  if (f.axis_opt->count() > 0) doc.set("axis.name", f.axis, long_flag_name(f.axis_opt));
-  if (f.values_opt->count() > 0) {
-    doc.set("axis.values", f.values, long_flag_name(f.values_opt));
-    doc.set("axis.spacing", std::string("list"), long_flag_name(f.values_opt));
-  }
-  if (f.axis_range_opt->count() > 0) {
-    const std::string flag = long_flag_name(f.axis_range_opt);
-    if (f.axis_range.size() != 3)
-      throw InputError(fmt::format("{}: expected FROM,TO,COUNT, got {} value{}", flag, f.axis_range.size(),
-                                   f.axis_range.size() == 1 ? "" : "s"));
-    const double count = f.axis_range[2];
-    if (!(count >= 1 && count <= kMaxAxisValues && count == std::floor(count)))
-      throw InputError(fmt::format("{}: key 'axis.count' = {} is out of range: allowed an integer in [1, {}]", flag,
-                                   format_number(count), format_number(kMaxAxisValues)));
-    doc.set("axis.from", f.axis_range[0], flag);
-    doc.set("axis.to", f.axis_range[1], flag);
-    doc.set("axis.count", std::int64_t(count), flag);
-    if (doc.string("axis.spacing") == "list") doc.set("axis.spacing", std::string("log"), flag);
-  }
-  if (f.spacing_opt->count() > 0) doc.set("axis.spacing", f.spacing, long_flag_name(f.spacing_opt));
-  if (f.out_opt->count() > 0) doc.set("output.dir", f.out, long_flag_name(f.out_opt));
-  apply_observe(doc, f.observe, kObservables);
-}
 
 struct AxisSpec {
   ps::MapAxis axis = ps::MapAxis::Frequency;
@@ -453,7 +423,8 @@ void run_map(const MapFlags& flags, const Invocation& invocation) {
   }
   SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
   doc.check(map_scene_schema());
-  apply_flags(doc, flags);
+  flags.keys.apply(doc);
+  apply_observe(doc, flags.observe, kObservables);
   doc.check(map_scene_schema());
 
   const std::string name = ps_scene_name(doc, "windows_map");
@@ -529,19 +500,41 @@ void register_windows_map(CLI::App& app, const Invocation& invocation) {
       "difference from the exact ends against Gamma omega^2/g. Flags override the scene.");
   sub->add_option("scene", flags->scene,
                   "scene file (TOML), e.g. data/scenes/fig7_map.toml or closed_forms.toml; see --scene-keys");
-  flags->physics.add_to(sub);
-  flags->range.add_to(sub);
-  flags->axis_opt = sub->add_option("--axis", flags->axis, "axis.name: f, H, g or eps (eps: one species)");
-  flags->values_opt = sub->add_option("--values", flags->values, "axis.values: the axis values (comma-separated; spacing = list)")
-                          ->delimiter(',');
-  flags->axis_range_opt = sub->add_option("--range", flags->axis_range, "axis.from,axis.to,axis.count (log spacing unless --spacing linear)")
-                              ->delimiter(',');
-  flags->spacing_opt = sub->add_option("--spacing", flags->spacing, "axis.spacing: log, linear or list");
+  SceneFlags& keys = flags->keys;
+  add_physics_flags(keys, *sub);
+  add_gamma_range_flag(keys, *sub, "window", "the searched Gamma range");
+  keys.value<std::string>(*sub, "--axis", "axis.name", "f, H, g or eps (eps: one species)");
+  auto values = std::make_shared<std::vector<double>>();
+  CLI::Option* values_opt =
+      sub->add_option("--values", *values, "axis.values: the axis values (comma-separated; spacing = list)")
+          ->delimiter(',');
+  keys.bind(values_opt, [values](SceneDocument& doc, const std::string& flag) {
+    doc.set("axis.values", *values, flag);
+    doc.set("axis.spacing", std::string("list"), flag);
+  });
+  auto range = std::make_shared<std::vector<double>>();
+  CLI::Option* range_opt =
+      sub->add_option("--range", *range, "axis.from,axis.to,axis.count (log spacing unless --spacing linear)")
+          ->delimiter(',');
+  keys.bind(range_opt, [range](SceneDocument& doc, const std::string& flag) {
+    if (range->size() != 3)
+      throw InputError(fmt::format("{}: expected FROM,TO,COUNT, got {} value{}", flag, range->size(),
+                                   range->size() == 1 ? "" : "s"));
+    const double count = (*range)[2];
+    if (!(count >= 1 && count <= kMaxAxisValues && count == std::floor(count)))
+      throw InputError(fmt::format("{}: key 'axis.count' = {} is out of range: allowed an integer in [1, {}]", flag,
+                                   format_number(count), format_number(kMaxAxisValues)));
+    doc.set("axis.from", (*range)[0], flag);
+    doc.set("axis.to", (*range)[1], flag);
+    doc.set("axis.count", std::int64_t(count), flag);
+    if (doc.string("axis.spacing") == "list") doc.set("axis.spacing", std::string("log"), flag);
+  });
+  CLI::Option* spacing_opt = keys.value<std::string>(*sub, "--spacing", "axis.spacing", "log, linear or list");
   // --values is a list: a range or a spacing beside it would be ignored.
-  flags->values_opt->excludes(flags->axis_range_opt)->excludes(flags->spacing_opt);
-  flags->observe_opt = sub->add_option("--observe", flags->observe, "add outputs: figure, closed_form_error (comma-separated)")
-                           ->delimiter(',');
-  flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
+  values_opt->excludes(range_opt)->excludes(spacing_opt);
+  sub->add_option("--observe", flags->observe, "add outputs: figure, closed_form_error (comma-separated)")
+      ->delimiter(',');
+  keys.value<std::string>(*sub, "--out", "output.dir", "output directory (default out/<scene name>)");
   sub->add_flag("-q,--quiet", flags->quiet, "no progress line on stderr");
   sub->add_flag("--scene-keys", flags->scene_keys, "print every scene key with its type, default and range, and exit");
   sub->callback([flags, &invocation] { run_map(*flags, invocation); });

@@ -1,3 +1,4 @@
+#include "syncseg/core/constants.hpp"
 #include "syncseg/tools/figures/regions.hpp"
 
 #include <algorithm>
@@ -6,14 +7,14 @@
 
 #include <fmt/format.h>
 
+#include "syncseg/tools/cli/text.hpp"
 #include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/gnuplot.hpp"
-#include "syncseg/tools/cli/text.hpp"
 
 namespace syncseg::tools {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using core::kNaN;
 
 const char* species_colour(std::size_t s) {
   static const char* colours[] = {"#c0392b", "#1f5fa8", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};

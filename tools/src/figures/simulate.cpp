@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "syncseg/tools/io/gnuplot.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/io/gnuplot.hpp"
 
 namespace syncseg::tools {
 namespace {

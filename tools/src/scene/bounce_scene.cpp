@@ -147,7 +147,7 @@ BounceScene read_bounce_scene(const SceneDocument& doc) {
                                  "(it names files)", scene.name));
   scene.description = doc.string("description");
 
-  EnsembleSpec& e = scene.ensemble;
+  core::EnsembleSpec& e = scene.ensemble;
   e.plates.drive.amplitude = doc.number("drive.amplitude");
   e.plates.drive.frequency = doc.number("drive.frequency");
   e.plates.room = doc.number("gap.H");

@@ -7,12 +7,13 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 
 #include <fmt/format.h>
 
 #include "syncseg/tools/cli/errors.hpp"
-#include "syncseg/tools/io/gnuplot.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/io/gnuplot.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -266,60 +267,41 @@ std::string figure_preamble(const FigureOptions& figure, const std::string& defa
 
 // ---- flags ---------------------------------------------------------------------------
 
-void apply_observe(SceneDocument& doc, const std::vector<std::string>& what, const std::vector<std::string>& allowed) {
-  for (const auto& w : what) {
-    if (std::find(allowed.begin(), allowed.end(), w) == allowed.end()) {
-      const std::string guess = closest_match(w, allowed);
-      throw InputError(fmt::format("--observe: '{}' is not an observable{}; allowed: {}", w,
-                                   guess.empty() ? "" : " (did you mean '" + guess + "'?)", join(allowed)));
+void add_physics_flags(SceneFlags& keys, CLI::App& sub, bool with_frequency) {
+  auto eps = std::make_shared<std::vector<double>>();
+  CLI::Option* eps_opt = sub.add_option("--eps", *eps,
+                                        "species.<name>.restitution, one value per species of the scene in order "
+                                        "(comma-separated); without species in the scene they make species A, B, ...")
+                             ->delimiter(',');
+  keys.bind(eps_opt, [eps](SceneDocument& doc, const std::string& flag) {
+    if (!doc.has("species")) {
+      // No species in the scene: the values name species A, B, C, ...
+      if (eps->size() > 26) throw InputError(fmt::format("{}: {} values: at most 26 species", flag, eps->size()));
+      for (std::size_t i = 0; i < eps->size(); ++i)
+        doc.set(fmt::format("species.{}.restitution", char('A' + i)), (*eps)[i], flag);
+      return;
     }
-    doc.ensure_table("observe." + w, "--observe");
-  }
+    const auto species = doc.entries("species");
+    if (species.size() != eps->size())
+      throw InputError(fmt::format("{}: {} value{} for the scene's {} species ({}): give one per species, in order",
+                                   flag, eps->size(), eps->size() == 1 ? "" : "s", species.size(), join(species)));
+    for (std::size_t i = 0; i < eps->size(); ++i) doc.set("species." + species[i] + ".restitution", (*eps)[i], flag);
+  });
+  keys.value<double>(sub, "--H", "gap.H", "room for a bead centre (bead diameters)");
+  if (with_frequency) keys.value<double>(sub, "-f,--f,--frequency", "drive.frequency", "f (1/time unit)");
+  keys.value<double>(sub, "--g", "gravity", "g (980: time in s for 1 cm beads)");
 }
 
-std::string long_flag_name(const CLI::Option* opt) { return "--" + opt->get_lnames().back(); }
-
-void PhysicsFlags::add_to(CLI::App* sub, bool with_frequency) {
-  eps_opt = sub->add_option("--eps", eps,
-                            "species.<name>.restitution, one value per species of the scene in order "
-                            "(comma-separated); without species in the scene they make species A, B, ...")
-                ->delimiter(',');
-  room_opt = sub->add_option("--H", room, "gap.H: room for a bead centre (bead diameters)");
-  if (with_frequency) frequency_opt = sub->add_option("-f,--f,--frequency", frequency, "drive.frequency: f (1/time unit)");
-  gravity_opt = sub->add_option("--g", gravity, "gravity: g (980: time in s for 1 cm beads)");
-}
-
-void PhysicsFlags::apply(SceneDocument& doc) const {
-  if (room_opt->count() > 0) doc.set("gap.H", room, long_flag_name(room_opt));
-  if (frequency_opt && frequency_opt->count() > 0) doc.set("drive.frequency", frequency, long_flag_name(frequency_opt));
-  if (gravity_opt->count() > 0) doc.set("gravity", gravity, long_flag_name(gravity_opt));
-  if (eps_opt->count() == 0) return;
-  const std::string flag = long_flag_name(eps_opt);
-  if (!doc.has("species")) {
-    // No species in the scene: the values name species A, B, C, ...
-    if (eps.size() > 26) throw InputError(fmt::format("{}: {} values: at most 26 species", flag, eps.size()));
-    for (std::size_t i = 0; i < eps.size(); ++i)
-      doc.set(fmt::format("species.{}.restitution", char('A' + i)), eps[i], flag);
-    return;
-  }
-  const auto species = doc.entries("species");
-  if (species.size() != eps.size())
-    throw InputError(fmt::format("{}: {} value{} for the scene's {} species ({}): give one per species, in order",
-                                 flag, eps.size(), eps.size() == 1 ? "" : "s", species.size(), join(species)));
-  for (std::size_t i = 0; i < eps.size(); ++i) doc.set("species." + species[i] + ".restitution", eps[i], flag);
-}
-
-void GammaRangeFlag::add_to(CLI::App* sub) {
-  opt = sub->add_option("--gamma-range", range, "window.gamma_low,window.gamma_high: the searched Gamma range")
-            ->delimiter(',');
-}
-
-void GammaRangeFlag::apply(SceneDocument& doc) const {
-  if (opt->count() == 0) return;
-  if (range.size() != 2)
-    throw InputError(fmt::format("{}: expected two numbers LOW,HIGH, got {}", long_flag_name(opt), range.size()));
-  doc.set("window.gamma_low", range[0], long_flag_name(opt));
-  doc.set("window.gamma_high", range[1], long_flag_name(opt));
+void add_gamma_range_flag(SceneFlags& keys, CLI::App& sub, const std::string& table, const std::string& help) {
+  auto range = std::make_shared<std::vector<double>>();
+  const std::string low = table + ".gamma_low", high = table + ".gamma_high";
+  CLI::Option* opt = sub.add_option("--gamma-range", *range, low + "," + high + ": " + help)->delimiter(',');
+  keys.bind(opt, [range, low, high](SceneDocument& doc, const std::string& flag) {
+    if (range->size() != 2)
+      throw InputError(fmt::format("{}: expected two numbers LOW,HIGH, got {}", flag, range->size()));
+    doc.set(low, (*range)[0], flag);
+    doc.set(high, (*range)[1], flag);
+  });
 }
 
 // ---- reports -------------------------------------------------------------------------
@@ -344,53 +326,49 @@ double peak_acceleration_over_g(const ps::OrbitParams& params, double gamma) {
 }
 
 Json orbit_json(const ps::Orbit& o) {
-  return Json::object()
-      .set("gamma", o.gamma)
-      .set("phi1", o.phi1)
-      .set("phi2", o.phi2)
-      .set("V", o.V)
-      .set("V_top", o.V_top)
-      .set("T1", o.T1)
-      .set("T2", o.T2)
-      .set("w1", o.w1)
-      .set("w2", o.w2);
+  return Json{{"gamma", o.gamma},
+      {"phi1", o.phi1},
+      {"phi2", o.phi2},
+      {"V", o.V},
+      {"V_top", o.V_top},
+      {"T1", o.T1},
+      {"T2", o.T2},
+      {"w1", o.w1},
+      {"w2", o.w2}};
 }
 
 Json multipliers_json(const ps::Multipliers& m, double period) {
   Json lambda = Json::array();
-  for (const auto& l : m.lambda) lambda.push(Json::object().set("re", l.real()).set("im", l.imag()));
+  for (const auto& l : m.lambda) lambda.push_back(Json{{"re", l.real()}, {"im", l.imag()}});
   Json modulus = Json::array();
-  for (const auto& l : m.lambda) modulus.push(std::abs(l));
-  return Json::object()
-      .set("lambda", std::move(lambda))
-      .set("modulus", std::move(modulus))
-      .set("max_modulus", m.max_modulus)
-      .set("trace", m.trace)
-      .set("det", m.det)
-      .set("condition", Json::numbers({m.condition[0], m.condition[1]}))
-      .set("margin", m.margin)
-      .set("stable", m.stable())
-      .set("recovery_time", ps::recovery_time(m, period));
+  for (const auto& l : m.lambda) modulus.push_back(std::abs(l));
+  return Json{{"lambda", std::move(lambda)},
+      {"modulus", std::move(modulus)},
+      {"max_modulus", m.max_modulus},
+      {"trace", m.trace},
+      {"det", m.det},
+      {"condition", Json::array({m.condition[0], m.condition[1]})},
+      {"margin", m.margin},
+      {"stable", m.stable()},
+      {"recovery_time", ps::recovery_time(m, period)}};
 }
 
 Json window_end_json(const ps::WindowEnd& end, const ps::OrbitParams& params) {
-  return Json::object()
-      .set("gamma", end.gamma)
-      .set("error", end.error)
-      .set("kind", kind_code(end.kind))
-      .set("mechanism", ps::to_string(end.kind))
-      .set("gamma_omega2_over_g", peak_acceleration_over_g(params, end.gamma))
+  return Json{{"gamma", end.gamma},
+      {"error", end.error},
+      {"kind", kind_code(end.kind)},
+      {"mechanism", ps::to_string(end.kind)},
+      {"gamma_omega2_over_g", peak_acceleration_over_g(params, end.gamma)},
       // At an end where a second stable orbit is born, the orbit is that new one, at its fold.
-      .set("orbit_branch", end.kind == ps::BoundaryKind::OtherBranchFold ? "other" : "primary")
-      .set("orbit", orbit_json(end.orbit))
-      .set("multipliers", multipliers_json(end.multipliers, params.period()));
+      {"orbit_branch", end.kind == ps::BoundaryKind::OtherBranchFold ? "other" : "primary"},
+      {"orbit", orbit_json(end.orbit)},
+      {"multipliers", multipliers_json(end.multipliers, params.period())}};
 }
 
 Json interval_json(const ps::GammaInterval& interval, const ps::OrbitParams& params) {
-  return Json::object()
-      .set("low", window_end_json(interval.low, params))
-      .set("high", window_end_json(interval.high, params))
-      .set("width", interval.width());
+  return Json{{"low", window_end_json(interval.low, params)},
+      {"high", window_end_json(interval.high, params)},
+      {"width", interval.width()}};
 }
 
 std::string orbit_text(const ps::Orbit& o, double period) {

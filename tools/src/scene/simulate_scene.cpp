@@ -15,8 +15,8 @@
 #include <toml++/toml.h>
 
 #include "syncseg/tools/cli/errors.hpp"
-#include "syncseg/tools/scene/scene_keys.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/scene/scene_keys.hpp"
 
 namespace syncseg::tools {
 namespace {

@@ -22,21 +22,22 @@
 
 #include <fmt/format.h>
 
-#include "syncseg/tools/commands/bench/contact_reference.hpp"
 #include "syncseg/core/bounce_engine.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/contact.hpp"
-#include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/cli/errors.hpp"
-#include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/cli/progress.hpp"
-#include "syncseg/tools/commands/commands.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/bench/contact_reference.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/tools/io/output.hpp"
 
 namespace syncseg::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using core::kNaN;
 
 struct BenchFlags {
   bool quick = false, quiet = false;

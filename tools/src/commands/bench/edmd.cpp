@@ -29,24 +29,25 @@
 
 #include <fmt/format.h>
 
-#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/edmd/observers/collision_angles.hpp"
 #include "syncseg/edmd/observers/plate_phases.hpp"
 #include "syncseg/edmd/observers/segregation.hpp"
 #include "syncseg/edmd/observers/snapshots.hpp"
 #include "syncseg/edmd/simulation.hpp"
 #include "syncseg/tools/cli/errors.hpp"
-#include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/cli/progress.hpp"
-#include "syncseg/tools/io/run_info.hpp"
-#include "syncseg/tools/commands/commands.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/io/run_info.hpp"
 
 namespace syncseg::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using core::kNaN;
 constexpr double kPackingFraction = 0.2618;
 
 struct BenchEdmdFlags {

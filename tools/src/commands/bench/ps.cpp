@@ -23,24 +23,25 @@
 
 #include <fmt/format.h>
 
-#include "syncseg/tools/io/csv.hpp"
-#include "syncseg/tools/cli/errors.hpp"
-#include "syncseg/tools/io/output.hpp"
-#include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/ps_analysis/basin.hpp"
 #include "syncseg/ps_analysis/phase_histogram.hpp"
 #include "syncseg/ps_analysis/window_map.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
-#include "syncseg/tools/scene/ps_scene.hpp"
-#include "syncseg/tools/io/run_info.hpp"
-#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/cli/progress.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/scene/ps_scene.hpp"
 
 namespace syncseg::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using core::kNaN;
 
 struct BenchPsFlags {
   bool quick = false, quiet = false;

@@ -11,17 +11,18 @@
 
 #include <fmt/format.h>
 
-#include "syncseg/tools/io/csv.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/tools/cli/errors.hpp"
-#include "syncseg/tools/figures/simulate.hpp"
-#include "syncseg/tools/run/simulate_run.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/figures/simulate.hpp"
+#include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/xyz.hpp"
+#include "syncseg/tools/run/simulate_run.hpp"
 
 namespace syncseg::tools {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using core::kNaN;
 constexpr double kDegree = 180.0 / std::numbers::pi;
 
 struct MeanError {

@@ -20,16 +20,16 @@
 
 #include "syncseg/tools/cli/errors.hpp"
 
-#include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/io/run_info.hpp"
-#include "syncseg/tools/scene/scene_document.hpp"
+#include "syncseg/tools/io/xyz.hpp"
 #include "syncseg/tools/run/checkpoint.hpp"
 #include "syncseg/tools/run/simulate_run.hpp"
+#include "syncseg/tools/scene/scene_document.hpp"
 #include "syncseg/tools/scene/simulate_scene.hpp"
-#include "syncseg/tools/commands/commands.hpp"
-#include "syncseg/tools/cli/text.hpp"
-#include "syncseg/tools/io/xyz.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -41,27 +41,10 @@ const std::vector<std::string> kObservers = {"snapshots", "collision_angles", "p
 
 struct SimulateFlags {
   std::string scene;
-  bool resume = false, keep_checkpoint = false, no_figures = false, quiet = false, scene_keys = false;
-  double t_end = 0, gamma = 0;
-  std::int64_t runs = 0, seed = 0, beads = 0;
-  std::string out;
+  bool resume = false, no_figures = false, quiet = false, scene_keys = false;
   std::vector<std::string> observe;
-  CLI::Option *t_end_opt{}, *gamma_opt{}, *runs_opt{}, *seed_opt{}, *beads_opt{}, *out_opt{}, *keep_opt{};
+  SceneFlags keys;  ///< the flags that set scene keys
 };
-
-void apply_flags(SceneDocument& doc, const SimulateFlags& f) {
-  auto set = [&](CLI::Option* opt, const char* path, auto value) {
-    if (opt->count() > 0) doc.set(path, value, long_flag_name(opt));
-  };
-  set(f.t_end_opt, "run.t_end", f.t_end);
-  set(f.gamma_opt, "drive.amplitude", f.gamma);
-  set(f.runs_opt, "run.runs", f.runs);
-  set(f.seed_opt, "system.seed", f.seed);
-  set(f.beads_opt, "system.beads", f.beads);
-  if (f.out_opt->count() > 0) doc.set("output.dir", f.out, long_flag_name(f.out_opt));
-  if (f.keep_opt->count() > 0) doc.set("run.keep_checkpoint", true, long_flag_name(f.keep_opt));
-  apply_observe(doc, f.observe, kObservers);
-}
 
 // ---- checkpoints -----------------------------------------------------------------------
 
@@ -360,7 +343,8 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
   }
   SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
   doc.check(*schema);  // the file's own problems first, with its line numbers
-  apply_flags(doc, flags);
+  flags.keys.apply(doc);
+  apply_observe(doc, flags.observe, kObservers);
   doc.check(*schema);  // then the flags' values
   const SimulateScene scene = read_simulate_scene(doc);
   for (const auto& note : scene.notes) std::cerr << note << "\n";
@@ -414,18 +398,18 @@ void register_simulate(CLI::App& app, const Invocation& invocation) {
       "Checkpointed; --resume continues a killed run to the same final state, bit for bit.");
   sub->add_option("scene", flags->scene, "scene file (TOML), e.g. data/scenes/fig5.toml; see --scene-keys");
   sub->add_flag("--resume", flags->resume, "continue from the scene's checkpoint (run.checkpoint)");
-  flags->keep_opt = sub->add_flag("--keep-checkpoint", flags->keep_checkpoint,
-                                  "run.keep_checkpoint: keep the last checkpoint after a successful run");
-  flags->t_end_opt = sub->add_option("--t-end", flags->t_end, "run.t_end: simulated time of each run");
-  flags->runs_opt = sub->add_option("--runs", flags->runs, "run.runs: independent seeds");
-  flags->seed_opt = sub->add_option("--seed", flags->seed, "system.seed: seed of the first run");
-  flags->beads_opt = sub->add_option("--beads", flags->beads, "system.beads: total beads (shared by fraction)");
-  flags->gamma_opt = sub->add_option("--gamma", flags->gamma, "drive.amplitude: plate amplitude Gamma");
+  SceneFlags& keys = flags->keys;
+  keys.flag(*sub, "--keep-checkpoint", "run.keep_checkpoint", "keep the last checkpoint after a successful run");
+  keys.value<double>(*sub, "--t-end", "run.t_end", "simulated time of each run");
+  keys.value<std::int64_t>(*sub, "--runs", "run.runs", "independent seeds");
+  keys.value<std::int64_t>(*sub, "--seed", "system.seed", "seed of the first run");
+  keys.value<std::int64_t>(*sub, "--beads", "system.beads", "total beads (shared by fraction)");
+  keys.value<double>(*sub, "--gamma", "drive.amplitude", "plate amplitude Gamma");
   sub->add_option("--observe", flags->observe,
                   "add observers: snapshots, collision_angles, plate_phases, segregation (comma-separated)")
       ->delimiter(',');
   sub->add_flag("--no-figures", flags->no_figures, "skip every PNG (and the need for gnuplot)");
-  flags->out_opt = sub->add_option("--out", flags->out, "output.dir: output directory (default out/<scene name>)");
+  keys.value<std::string>(*sub, "--out", "output.dir", "output directory (default out/<scene name>)");
   sub->add_flag("-q,--quiet", flags->quiet, "no progress line on stderr");
   sub->add_flag("--scene-keys", flags->scene_keys, "print every scene key with its type, default and range, and exit");
   sub->callback([flags, &invocation] { run_simulate(*flags, invocation); });

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "syncseg/tools/run/ensemble.hpp"
+#include "syncseg/core/ensemble.hpp"
 #include "syncseg/tools/io/metadata.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
 
@@ -34,7 +34,7 @@ struct BounceScene {
   std::string name;  ///< names the default output directory and the figure
   std::string description;
   std::filesystem::path file;  ///< empty when run from flags alone
-  EnsembleSpec ensemble;
+  core::EnsembleSpec ensemble;
   // Observables: each computed only if the scene asks for it.
   std::optional<AltitudeRequest> altitude;
   bool impacts = false;

@@ -12,12 +12,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include "syncseg/tools/io/json.hpp"
-#include "syncseg/tools/io/output.hpp"
 #include "syncseg/ps_analysis/basin.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
+#include "syncseg/tools/io/json.hpp"
+#include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
+#include "syncseg/tools/scene/scene_flags.hpp"
 #include "syncseg/tools/scene/scene_keys.hpp"
 
 namespace syncseg::tools {
@@ -89,30 +90,13 @@ std::string figure_preamble(const FigureOptions& figure, const std::string& defa
 
 // ---- flags ---------------------------------------------------------------------------
 
-/// --observe a,b: add the tables observe.a, observe.b (each must be one of `allowed`).
-void apply_observe(SceneDocument& doc, const std::vector<std::string>& what, const std::vector<std::string>& allowed);
+/// --eps, --H, --f, --g: the physics flags of every ps subcommand. --eps e1[,e2,...]: one
+/// value per species of the scene, in order; without species in the scene they name new
+/// species A, B, C, ...
+void add_physics_flags(SceneFlags& keys, CLI::App& sub, bool with_frequency = true);
 
-/// --eps, --H, --f, --g: the physics flags of every ps subcommand.
-struct PhysicsFlags {
-  std::vector<double> eps;
-  double room = 0, frequency = 0, gravity = 0;
-  CLI::Option *eps_opt{}, *room_opt{}, *frequency_opt{}, *gravity_opt{};
-  void add_to(CLI::App* sub, bool with_frequency = true);
-  /// --eps e1[,e2,...]: one value per species of the scene, in order; without species in
-  /// the scene they name new species A, B, C, ...
-  void apply(SceneDocument& doc) const;
-};
-
-/// --gamma-range LOW,HIGH → window.gamma_low, window.gamma_high.
-struct GammaRangeFlag {
-  std::vector<double> range;
-  CLI::Option* opt{};
-  void add_to(CLI::App* sub);
-  void apply(SceneDocument& doc) const;
-};
-
-/// The option's canonical long name ("--frequency" for -f, --f and --frequency).
-std::string long_flag_name(const CLI::Option* opt);
+/// --gamma-range LOW,HIGH → <table>.gamma_low, <table>.gamma_high.
+void add_gamma_range_flag(SceneFlags& keys, CLI::App& sub, const std::string& table, const std::string& help);
 
 // ---- reports -------------------------------------------------------------------------
 

@@ -1,6 +1,6 @@
 #pragma once
 // The dilute limit of the paper: K beads of one or more species, each an independent
-// one-bead run with core::BounceEngine from a seeded, spread-out initial condition.
+// one-bead run with BounceEngine from a seeded, spread-out initial condition.
 // No I/O: observers receive samples and events of the recorded window, and the
 // subcommand decides what to write.
 
@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "syncseg/tools/run/circular.hpp"
 #include "syncseg/core/bounce_engine.hpp"
+#include "syncseg/core/circular.hpp"
 #include "syncseg/core/params.hpp"
 
-namespace syncseg::tools {
+namespace syncseg::core {
 
 struct SpeciesSpec {
   std::string name;
@@ -22,8 +22,8 @@ struct SpeciesSpec {
 };
 
 struct EnsembleSpec {
-  core::BeadPlateParams plates;  ///< drive, gap, gravity (its `restitution` is per species)
-  core::BounceOptions engine;
+  BeadPlateParams plates;  ///< drive, gap, gravity (its `restitution` is per species)
+  BounceOptions engine;
   std::vector<SpeciesSpec> species;
   std::uint64_t seed = 1;
   /// Initial velocities are uniform in [-initial_speed, initial_speed].
@@ -33,8 +33,8 @@ struct EnsembleSpec {
 
   std::int64_t bead_count() const noexcept;
   std::int64_t total_periods() const noexcept { return transient_periods + recorded_periods; }
-  core::BeadPlateParams params_of(std::size_t species) const;
-  /// Throws core::ParameterError (core's validate for each species, then the counts).
+  BeadPlateParams params_of(std::size_t species) const;
+  /// Throws ParameterError (core's validate for each species, then the counts).
   void validate() const;
 };
 
@@ -43,8 +43,8 @@ struct InitialCondition {
   double v = 0.0;  ///< uniform in [-speed, speed]
 };
 
-/// `count` initial conditions from `seed` (std::mt19937_64, 53-bit uniforms: the same on
-/// every platform), drawn bead after bead as (z, v).
+/// `count` initial conditions from `seed` (std::mt19937_64 and core/random.hpp's uniforms:
+/// the same with every standard library), drawn bead after bead as (z, v).
 std::vector<InitialCondition> initial_conditions(std::uint64_t seed, std::int64_t count, double room, double speed);
 
 struct BeadTag {
@@ -58,16 +58,16 @@ class EnsembleObserver {
   /// Altitude samples wanted per period (0: none): on_sample at t = k T / n, over the
   /// recorded window with both ends included.
   virtual std::int64_t samples_per_period() const { return 0; }
-  virtual void on_sample(const BeadTag& /*bead*/, const core::Instant& /*t*/, double /*z*/) {}
+  virtual void on_sample(const BeadTag& /*bead*/, const Instant& /*t*/, double /*z*/) {}
   /// Every event at or after the start of the recorded window.
-  virtual void on_event(const BeadTag& /*bead*/, const core::BounceEvent& /*event*/) {}
+  virtual void on_event(const BeadTag& /*bead*/, const BounceEvent& /*event*/) {}
 };
 
 struct BeadResult {
   BeadTag tag;
   InitialCondition start;
-  core::RunSummary summary;  ///< over the whole run, transient included
-  core::BeadState final_state;
+  RunSummary summary;  ///< over the whole run, transient included
+  BeadState final_state;
 };
 
 struct EnsembleResult {
@@ -86,7 +86,7 @@ EnsembleResult run_ensemble(const EnsembleSpec& spec, const std::vector<Ensemble
 class SpeciesTally : public EnsembleObserver {
  public:
   explicit SpeciesTally(const EnsembleSpec& spec);
-  void on_event(const BeadTag& bead, const core::BounceEvent& event) override;
+  void on_event(const BeadTag& bead, const BounceEvent& event) override;
 
   struct Tally {
     std::int64_t impacts = 0;  ///< recorded window, both plates
@@ -103,7 +103,7 @@ class SpeciesTally : public EnsembleObserver {
 class PhaseSpreadByPeriod : public EnsembleObserver {
  public:
   explicit PhaseSpreadByPeriod(const EnsembleSpec& spec);
-  void on_event(const BeadTag& bead, const core::BounceEvent& event) override;
+  void on_event(const BeadTag& bead, const BounceEvent& event) override;
   /// sums()[period * species_count + species], period counted from the window start.
   const std::vector<CircularSum>& sums() const noexcept { return sums_; }
   std::size_t species_count() const noexcept { return species_; }
@@ -116,4 +116,4 @@ class PhaseSpreadByPeriod : public EnsembleObserver {
   std::vector<CircularSum> sums_;
 };
 
-}  // namespace syncseg::tools
+}  // namespace syncseg::core

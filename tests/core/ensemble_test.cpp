@@ -1,18 +1,16 @@
-// The dilute-limit ensemble (K independent one-bead runs), its observers, circular
-// statistics and the long-double contact reference used by `bench core`.
+// The dilute-limit ensemble (K independent one-bead runs), its observers and circular
+// statistics.
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <numbers>
-#include <random>
 
-#include "syncseg/tools/run/circular.hpp"
-#include "syncseg/tools/commands/bench/contact_reference.hpp"
+#include "syncseg/core/circular.hpp"
 #include "syncseg/core/contact.hpp"
-#include "syncseg/tools/run/ensemble.hpp"
+#include "syncseg/core/ensemble.hpp"
 
-using namespace syncseg::tools;
+using namespace syncseg::core;
 namespace core = syncseg::core;
 
 namespace {
@@ -113,36 +111,4 @@ TEST_CASE("circular spread: zero for equal phases, the standard deviation for na
   CHECK(std::isinf(opposite.spread()));
 
   CHECK(std::isnan(CircularSum{}.spread()));
-}
-
-TEST_CASE("the contact reference matches the closed form when the plates stand still") {
-  core::BeadPlateParams p;
-  p.drive.amplitude = 0.0;
-  const core::FlightStart start{0.3, 2.0, 0.0};
-  const ReferenceContact r = reference_first_contact(p, start);
-  REQUIRE(r.found);
-  CHECK(r.plate == core::Plate::Bottom);
-  const double exact = (2.0 + std::sqrt(4.0 + 2.0 * 980.0 * 0.3)) / 980.0;
-  CHECK(double(r.time) == Approx(exact).epsilon(1e-15));
-}
-
-TEST_CASE("the contact reference agrees with core's solver at the paper's parameters") {
-  const core::BeadPlateParams p;
-  const core::ContactSolver solver(p);
-  const core::PlateMotion plates = core::PlateMotion::of(p);
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int i = 0; i < 20; ++i) {
-    core::FlightStart s;
-    s.phase = 2.0 * std::numbers::pi * u(rng);
-    const double lo = plates.contact_height(core::Plate::Bottom, s.phase);
-    s.z = lo + p.room * (0.01 + 0.98 * u(rng));
-    s.v = 40.0 * (2.0 * u(rng) - 1.0);
-    const core::Contact c = solver.first_contact(s);
-    const ReferenceContact r = reference_first_contact(p, s);
-    REQUIRE(c.found());
-    REQUIRE(r.found);
-    CHECK(c.plate == r.plate);
-    CHECK(std::abs(c.time - double(r.time)) < 1e-12 * p.drive.period());
-  }
 }

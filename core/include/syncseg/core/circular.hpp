@@ -8,7 +8,7 @@
 #include <limits>
 #include <numbers>
 
-namespace syncseg::tools {
+namespace syncseg::core {
 
 /// Running sums of e^{i(φ - φ₀)}, φ₀ the first phase added. Measuring from a phase of
 /// the set keeps the spread accurate when it is tiny: with plain Σ cos φ the resultant
@@ -59,4 +59,4 @@ class CircularSum {
   std::int64_t count_ = 0;
 };
 
-}  // namespace syncseg::tools
+}  // namespace syncseg::core

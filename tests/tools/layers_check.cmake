@@ -1,0 +1,57 @@
+# The one-way flow of ARCHITECTURE.md, checked on every #include of the sources:
+#   core/ includes nothing of ours; ps_analysis/ and edmd/ include core/ and never each
+#   other or tools/; inside tools/ a layer includes only the layers before it in
+#   SYNCSEG_TOOLS_LAYERS. Run as: cmake -DROOT=<source dir> -P layers_check.cmake
+cmake_minimum_required(VERSION 3.20)
+set(SYNCSEG_TOOLS_LAYERS cli io scene figures run observers jobs commands)
+list(JOIN SYNCSEG_TOOLS_LAYERS " < " layer_order)
+
+set(allowed_core core)  # core/ includes only itself
+set(allowed_ps_analysis core ps_analysis)
+set(allowed_edmd core edmd)
+
+set(violations "")
+foreach(library core ps_analysis edmd)
+  file(GLOB_RECURSE sources "${ROOT}/${library}/*.hpp" "${ROOT}/${library}/*.cpp")
+  foreach(source IN LISTS sources)
+    file(STRINGS "${source}" includes REGEX "^#include \"syncseg/")
+    foreach(line IN LISTS includes)
+      string(REGEX MATCH "syncseg/([a-z_]+)/" _ "${line}")
+      if(NOT CMAKE_MATCH_1 IN_LIST allowed_${library})
+        file(RELATIVE_PATH where "${ROOT}" "${source}")
+        list(APPEND violations "${where}: ${line} (${library}/ may include only syncseg/core/ and itself)")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+
+file(GLOB_RECURSE tool_sources "${ROOT}/tools/include/*.hpp" "${ROOT}/tools/src/*.hpp" "${ROOT}/tools/src/*.cpp")
+foreach(source IN LISTS tool_sources)
+  file(RELATIVE_PATH where "${ROOT}/tools" "${source}")
+  string(REGEX REPLACE "^(include/syncseg/tools|src)/" "" inside "${where}")
+  string(REGEX MATCH "^[a-z_]+" own "${inside}")
+  list(FIND SYNCSEG_TOOLS_LAYERS "${own}" own_rank)
+  if(own_rank EQUAL -1)
+    if(inside STREQUAL "main.cpp")
+      list(LENGTH SYNCSEG_TOOLS_LAYERS own_rank)  # main assembles the CLI: it may use every layer
+    else()
+      list(APPEND violations "tools/${where}: not in a layer (${layer_order})")
+      continue()
+    endif()
+  endif()
+  file(STRINGS "${source}" includes REGEX "^#include \"syncseg/tools/")
+  foreach(line IN LISTS includes)
+    string(REGEX MATCH "syncseg/tools/([a-z_]+)/" _ "${line}")
+    list(FIND SYNCSEG_TOOLS_LAYERS "${CMAKE_MATCH_1}" rank)
+    if(rank EQUAL -1 OR rank GREATER own_rank)
+      list(APPEND violations "tools/${where}: ${line} (layer '${own}' may include only the layers before it: ${layer_order})")
+    endif()
+  endforeach()
+endforeach()
+
+list(LENGTH violations count)
+if(count GREATER 0)
+  list(JOIN violations "\n  " text)
+  message(FATAL_ERROR "${count} include(s) against the one-way flow:\n  ${text}")
+endif()
+message(STATUS "one-way flow holds")
