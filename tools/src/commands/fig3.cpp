@@ -157,17 +157,22 @@ std::string figure_script(const FigureOptions& fig, const std::string& name, con
   return s;
 }
 
-void run_fig3(const Fig3Flags& flags, const Invocation& invocation) {
-  if (flags.scene_keys) {
-    std::cout << format_schema(fig3_scene_schema());
-    return;
-  }
-  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
-  doc.check(fig3_scene_schema());
-  flags.keys.apply(doc);
-  doc.check(fig3_scene_schema());
+// What a fig3 scene asks for, read and checked.
+struct Fig3Scene {
+  std::string name;
+  std::string species;  ///< the one species drawn
+  ps::OrbitParams params;
+  ps::PhaseHistogramOptions histogram;
+  double tolerance = 0.0;  ///< histogram.single_phase_tolerance
+  ps::WindowOptions window;
+  AttractorRequest attractor;
+  std::optional<std::filesystem::path> gnuplot;  ///< set when the figure is drawn
+  std::filesystem::path output_dir;
+};
 
-  const std::string name = ps_scene_name(doc, "fig3");
+Fig3Scene read_fig3_scene(const SceneDocument& doc, bool no_figure) {
+  Fig3Scene scene;
+  scene.name = ps_scene_name(doc, "fig3");
   const ps::OrbitParams base = read_orbit_params(doc);
   const auto species = read_ps_species(doc, base);
   if (species.size() != 1)
@@ -176,8 +181,9 @@ void run_fig3(const Fig3Flags& flags, const Invocation& invocation) {
                for (const auto& s : species) n.push_back(s.name);
                return join(n);
              }()));
-  const ps::OrbitParams params = with_restitution(base, species.front().restitution);
-  ps::PhaseHistogramOptions h;
+  scene.species = species.front().name;
+  scene.params = with_restitution(base, species.front().restitution);
+  ps::PhaseHistogramOptions& h = scene.histogram;
   h.gamma_low = doc.number("histogram.gamma_low");
   h.gamma_high = doc.number("histogram.gamma_high");
   h.gamma_steps = int(doc.integer("histogram.gamma_steps"));
@@ -190,72 +196,96 @@ void run_fig3(const Fig3Flags& flags, const Invocation& invocation) {
   doc.validate_with([&] { h.validate(); });
   if (double(h.gamma_steps) * double(h.beads) * double(h.transient_periods + h.record_periods) > 1e10)
     doc.fail("histogram", "gamma_steps x beads x (transient + record) periods is out of range: allowed at most 1e10");
-  const double tolerance = doc.number("histogram.single_phase_tolerance");
-  const ps::WindowOptions window = read_window_options(doc);
-  const AttractorRequest attractor = read_attractor_request(doc);
-  const bool figure = doc.has("observe.figure") && !flags.no_figure;
-  std::optional<std::filesystem::path> gnuplot;
-  if (figure) gnuplot = require_gnuplot(doc, "observe.figure");
+  scene.tolerance = doc.number("histogram.single_phase_tolerance");
+  scene.window = read_window_options(doc);
+  scene.attractor = read_attractor_request(doc);
+  if (doc.has("observe.figure") && !no_figure) scene.gnuplot = require_gnuplot(doc, "observe.figure");
   const std::string dir = doc.string("output.dir");
-  const std::filesystem::path output_dir = dir.empty() ? std::filesystem::path("out") / name : std::filesystem::path(dir);
+  scene.output_dir = dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(dir);
+  return scene;
+}
 
+// The prediction and the simulation, with what the summary and the outputs derive from them.
+struct Fig3Result {
+  ps::WindowReport windows;
+  std::optional<ps::AttractorWindow> attractor_window;
+  ps::PhaseHistogram hist;
+  std::vector<bool> single;  ///< per Γ: one bottom phase, no bead riding
+  std::vector<std::int64_t> bottom_impacts, top_impacts;
+  std::optional<SinglePhaseRange> run;
+  std::vector<Marker> markers;  ///< the predicted ends inside the plotted range
+  double predict_seconds = 0.0, simulate_seconds = 0.0;
+};
+
+Fig3Result compute_fig3(const Fig3Scene& scene, bool quiet) {
+  const ps::PhaseHistogramOptions& h = scene.histogram;
+  const AttractorRequest& attractor = scene.attractor;
+  Fig3Result r;
   // The prediction first (fast), then the simulation.
   const double steps = double(h.gamma_steps) + 1.0 + (attractor.enabled ? double(h.gamma_steps) / 2.0 : 0.0);
-  Progress progress("fig3 " + name, steps, "steps", ProgressOptions{.quiet = flags.quiet});
+  Progress progress("fig3 " + scene.name, steps, "steps", ProgressOptions{.quiet = quiet});
   const auto t0 = Clock::now();
-  const ps::WindowReport windows = ps::find_windows(params, window);
-  std::optional<ps::AttractorWindow> attractor_window;
+  r.windows = ps::find_windows(scene.params, scene.window);
   double done = 1.0;
   progress.update(done);
-  if (attractor.enabled && !windows.unique.empty()) {
-    attractor_window = ps::unique_attractor_window(params, windows, attractor.basin, attractor.probe_step, attractor.resolution);
+  if (attractor.enabled && !r.windows.unique.empty()) {
+    r.attractor_window = ps::unique_attractor_window(scene.params, r.windows, attractor.basin, attractor.probe_step,
+                                                     attractor.resolution);
   }
   if (attractor.enabled) progress.update(done += double(h.gamma_steps) / 2.0);
-  const double predict_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.predict_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const auto t1 = Clock::now();
-  const ps::PhaseHistogram hist =
-      ps::phase_histogram(params, h, [&](double f) { progress.update(done + f * double(h.gamma_steps)); });
-  const double simulate_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  r.hist = ps::phase_histogram(scene.params, h, [&](double f) { progress.update(done + f * double(h.gamma_steps)); });
+  r.simulate_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
   progress.finish();
 
-  std::vector<bool> single(hist.gammas.size(), false);
-  std::vector<std::int64_t> bottom_impacts(hist.gammas.size(), 0), top_impacts(hist.gammas.size(), 0);
+  const ps::PhaseHistogram& hist = r.hist;
+  r.single.assign(hist.gammas.size(), false);
+  r.bottom_impacts.assign(hist.gammas.size(), 0);
+  r.top_impacts.assign(hist.gammas.size(), 0);
   for (std::size_t k = 0; k < hist.gammas.size(); ++k) {
     for (int b = 0; b < h.phase_bins; ++b) {
-      bottom_impacts[k] += hist.bottom[k][std::size_t(b)];
-      top_impacts[k] += hist.top[k][std::size_t(b)];
+      r.bottom_impacts[k] += hist.bottom[k][std::size_t(b)];
+      r.top_impacts[k] += hist.top[k][std::size_t(b)];
     }
-    single[k] = std::isfinite(hist.bottom_spread[k]) && hist.bottom_spread[k] < tolerance && hist.riding_forever[k] == 0;
+    r.single[k] =
+        std::isfinite(hist.bottom_spread[k]) && hist.bottom_spread[k] < scene.tolerance && hist.riding_forever[k] == 0;
   }
-  const auto run = single_phase_range(hist, single);
+  r.run = single_phase_range(hist, r.single);
 
-  std::vector<Marker> markers;
-  if (windows.stable) {
-    markers.push_back({windows.stable->low.gamma, "stable"});
-    markers.push_back({windows.stable->high.gamma, "stable"});
+  if (r.windows.stable) {
+    r.markers.push_back({r.windows.stable->low.gamma, "stable"});
+    r.markers.push_back({r.windows.stable->high.gamma, "stable"});
   }
-  for (const auto& u : windows.unique) {
-    markers.push_back({u.low.gamma, "unique"});
-    markers.push_back({u.high.gamma, "unique"});
+  for (const auto& u : r.windows.unique) {
+    r.markers.push_back({u.low.gamma, "unique"});
+    r.markers.push_back({u.high.gamma, "unique"});
   }
-  if (attractor_window)
-    for (const auto& iv : attractor_window->intervals) {
-      markers.push_back({iv.low, "attractor"});
-      markers.push_back({iv.high, "attractor"});
+  if (r.attractor_window)
+    for (const auto& iv : r.attractor_window->intervals) {
+      r.markers.push_back({iv.low, "attractor"});
+      r.markers.push_back({iv.high, "attractor"});
     }
   // Only markers inside the plotted range.
-  std::erase_if(markers, [&](const Marker& m) { return m.gamma < h.gamma_low || m.gamma > h.gamma_high; });
+  std::erase_if(r.markers, [&](const Marker& m) { return m.gamma < h.gamma_low || m.gamma > h.gamma_high; });
+  return r;
+}
 
+std::vector<std::filesystem::path> write_fig3_outputs(const SceneDocument& doc, const Fig3Scene& scene,
+                                                      const Fig3Result& r, const Invocation& invocation,
+                                                      OutputBatch& batch) {
+  const std::string& name = scene.name;
+  const ps::PhaseHistogramOptions& h = scene.histogram;
+  const ps::PhaseHistogram& hist = r.hist;
   Metadata metadata = run_metadata(invocation, doc.file().string());
   for (auto& m : doc.effective_values()) {
     if (m.key == "name") m.value = name;
-    if (m.key == "output.dir") m.value = output_dir.string();
+    if (m.key == "output.dir") m.value = scene.output_dir.string();
     metadata.push_back(std::move(m));
   }
-  for (const auto& m : markers)
+  for (const auto& m : r.markers)
     metadata.push_back({"predicted." + m.level, format_number(m.gamma), "bead diameters"});
 
-  OutputBatch batch(output_dir);
   batch.track_as("fig3 " + name);
   {
     Metadata m = metadata;
@@ -282,48 +312,76 @@ void run_fig3(const Fig3Flags& flags, const Invocation& invocation) {
     CsvWriter csv(batch.stage(name + "_spread.csv"), m,
                   {"gamma", "bottom_spread", "riding_forever", "bottom_impacts", "top_impacts", "single_phase"});
     for (std::size_t k = 0; k < hist.gammas.size(); ++k)
-      csv.row(hist.gammas[k], hist.bottom_spread[k], hist.riding_forever[k], bottom_impacts[k], top_impacts[k],
-              single[k] ? 1 : 0);
+      csv.row(hist.gammas[k], hist.bottom_spread[k], hist.riding_forever[k], r.bottom_impacts[k], r.top_impacts[k],
+              r.single[k] ? 1 : 0);
     csv.close();
   }
-  if (figure) {
+  if (scene.gnuplot) {
+    const ps::OrbitParams& params = scene.params;
     const FigureOptions fig = read_figure_options(doc, "observe.figure");
     const std::string title = fmt::format(
         "{}: plate phases at the impacts of {} (ε = {}), H = {}, f = {}, g = {}; {} beads per Γ after {} periods",
-        name, species.front().name, format_number(params.restitution), format_number(params.room),
+        name, scene.species, format_number(params.restitution), format_number(params.room),
         format_number(params.frequency), format_number(params.gravity), h.beads, h.transient_periods);
-    render_figure(batch, *gnuplot, name, figure_script(fig, name, title, hist, h.phase_bins, double(h.beads) * double(h.record_periods), markers), fig.keep_script);
+    render_figure(batch, *scene.gnuplot, name,
+                  figure_script(fig, name, title, hist, h.phase_bins, double(h.beads) * double(h.record_periods),
+                                r.markers),
+                  fig.keep_script);
   }
-  const auto written = batch.commit();
+  return batch.commit();
+}
 
+void print_fig3_summary(const Fig3Scene& scene, const Fig3Result& r) {
+  const ps::PhaseHistogramOptions& h = scene.histogram;
+  const ps::OrbitParams& params = scene.params;
+  const ps::PhaseHistogram& hist = r.hist;
   fmt::print("{}: phase histogram of {} (ε = {}) at H = {}, f = {}, g = {}: {} values of Γ in [{}, {}], {} beads each, "
              "{} periods recorded after {}\n",
-             name, species.front().name, format_number(params.restitution), format_number(params.room),
+             scene.name, scene.species, format_number(params.restitution), format_number(params.room),
              format_number(params.frequency), format_number(params.gravity), h.gamma_steps, format_number(h.gamma_low),
              format_number(h.gamma_high), h.beads, h.record_periods, h.transient_periods);
-  if (run) {
+  if (r.run) {
     fmt::print("  simulated: a single bottom phase (spread < {} rad, no bead riding) from Γ = {:.6g} to {:.6g} (grid "
                "spacing {:.3g}) at {} of those {} grid values\n",
-               format_number(tolerance), run->first, run->last,
-               hist.gammas.size() > 1 ? hist.gammas[1] - hist.gammas[0] : 0.0, run->count, run->grid_points);
-    if (!run->exceptions.empty()) {
+               format_number(scene.tolerance), r.run->first, r.run->last,
+               hist.gammas.size() > 1 ? hist.gammas[1] - hist.gammas[0] : 0.0, r.run->count, r.run->grid_points);
+    if (!r.run->exceptions.empty()) {
       std::vector<std::string> listed;
-      for (std::size_t k = 0; k < run->exceptions.size() && k < 8; ++k) listed.push_back(fmt::format("{:.4g}", run->exceptions[k]));
+      for (std::size_t k = 0; k < r.run->exceptions.size() && k < 8; ++k)
+        listed.push_back(fmt::format("{:.4g}", r.run->exceptions[k]));
       fmt::print("    not at Γ = {}{} (a bead still in its transient, or on another attractor, after {} periods)\n",
-                 join(listed), run->exceptions.size() > 8 ? ", ..." : "", h.transient_periods);
+                 join(listed), r.run->exceptions.size() > 8 ? ", ..." : "", h.transient_periods);
     }
+  } else {
+    fmt::print("  simulated: no Γ of the grid shows a single bottom phase (spread < {} rad)\n",
+               format_number(scene.tolerance));
   }
-  else
-    fmt::print("  simulated: no Γ of the grid shows a single bottom phase (spread < {} rad)\n", format_number(tolerance));
-  if (windows.stable)
-    fmt::print("  predicted: stable {:.6g} < Γ < {:.6g}\n", windows.stable->low.gamma, windows.stable->high.gamma);
-  for (const auto& u : windows.unique)
+  if (r.windows.stable)
+    fmt::print("  predicted: stable {:.6g} < Γ < {:.6g}\n", r.windows.stable->low.gamma, r.windows.stable->high.gamma);
+  for (const auto& u : r.windows.unique)
     fmt::print("  predicted: unique period-1 {:.6g} < Γ < {:.6g}\n", u.low.gamma, u.high.gamma);
-  if (attractor_window)
-    for (const auto& iv : attractor_window->intervals)
-      fmt::print("  predicted: unique attractor {:.4g} < Γ < {:.4g} (± {})\n", iv.low, iv.high, format_number(iv.resolution));
-  if (!windows.stable) fmt::print("  predicted: no PS window in the searched range\n");
-  fmt::print("  {:.3g} s prediction, {:.3g} s simulation\n", predict_seconds, simulate_seconds);
+  if (r.attractor_window)
+    for (const auto& iv : r.attractor_window->intervals)
+      fmt::print("  predicted: unique attractor {:.4g} < Γ < {:.4g} (± {})\n", iv.low, iv.high,
+                 format_number(iv.resolution));
+  if (!r.windows.stable) fmt::print("  predicted: no PS window in the searched range\n");
+  fmt::print("  {:.3g} s prediction, {:.3g} s simulation\n", r.predict_seconds, r.simulate_seconds);
+}
+
+void run_fig3(const Fig3Flags& flags, const Invocation& invocation) {
+  if (flags.scene_keys) {
+    std::cout << format_schema(fig3_scene_schema());
+    return;
+  }
+  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
+  doc.check(fig3_scene_schema());
+  flags.keys.apply(doc);
+  doc.check(fig3_scene_schema());
+  const Fig3Scene scene = read_fig3_scene(doc, flags.no_figure);
+  const Fig3Result result = compute_fig3(scene, flags.quiet);
+  OutputBatch batch(scene.output_dir);
+  const auto written = write_fig3_outputs(doc, scene, result, invocation, batch);
+  print_fig3_summary(scene, result);
   print_written(written, batch);
 }
 

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <fstream>
 #include <iostream>
@@ -70,39 +71,22 @@ void BinaryWriter::put_beads(const std::vector<edmd::Simulation::BeadView>& bead
   }
 }
 
-std::string BinaryReader::get_string() {
-  const auto n = get<std::uint64_t>();
-  need(n);
-  std::string s(bytes_.substr(pos_, n));
-  pos_ += n;
-  return s;
-}
-
 std::vector<edmd::Simulation::BeadView> BinaryReader::get_beads() {
   const auto n = get<std::uint64_t>();
-  need(n);  // at least a byte per bead: guards the allocation
-  std::vector<edmd::Simulation::BeadView> beads(n);
-  for (auto& b : beads) {
+  std::vector<edmd::Simulation::BeadView> beads;
+  // Grown as read, not sized from the count: a corrupt count ends as "truncated" at the
+  // end of the bytes instead of allocating for it.
+  beads.reserve(std::size_t(std::min<std::uint64_t>(n, std::uint64_t(1) << 16)));
+  for (std::uint64_t k = 0; k < n; ++k) {
+    edmd::Simulation::BeadView b;
     b.x = get<double>(), b.y = get<double>(), b.z = get<double>();
     b.vx = get<double>(), b.vy = get<double>(), b.vz = get<double>();
     b.id = get<std::uint32_t>();
     b.species = get<std::uint8_t>();
     b.motion = edmd::Motion(get<std::uint8_t>());
+    beads.push_back(b);
   }
   return beads;
-}
-
-void BinaryReader::need(std::size_t n) const {
-  if (n > bytes_.size() - pos_) throw std::runtime_error("checkpoint: truncated");
-}
-
-std::uint64_t fnv1a(std::string_view bytes) noexcept {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ull;
-  }
-  return h;
 }
 
 void write_checkpoint_file(const fs::path& path, CheckpointKind kind, const std::string& payload) {

@@ -159,16 +159,9 @@ void check_flags(BenchPsFlags& f) {
   check(f.scan_opt, f.scan[1], f.scan[0] + 1e-6, 10.0);
 }
 
-void run_bench_ps(BenchPsFlags flags, const Invocation& invocation) {
-  check_flags(flags);
-  const ps::OrbitParams paper;  // H = 0.5, f = 50, g = 980
-  const std::vector<ps::SpeciesSpec> species = {{"A", 0.5}, {"B", 0.8}};
-
-  const double steps = double(species.size()) * (2.0 + double(flags.spacings.size())) + double(flags.repeats);
-  Progress progress("bench ps", steps, "measurements", ProgressOptions{.quiet = flags.quiet});
-  double done = 0.0;
-
-  // (a) one exact window per species.
+// (a) one exact window per species, the median of the repeats.
+std::vector<ExactRow> measure_exact(const ps::OrbitParams& paper, const std::vector<ps::SpeciesSpec>& species,
+                                    const BenchPsFlags& flags, Progress& progress, double& done) {
   std::vector<ExactRow> exact;
   for (const auto& s : species) {
     ExactRow row;
@@ -195,8 +188,12 @@ void run_bench_ps(BenchPsFlags flags, const Invocation& invocation) {
     progress.update(++done);
     exact.push_back(std::move(row));
   }
+  return exact;
+}
 
-  // (b) the Fig. 7 map.
+// (b) the Fig. 7 map, the median of the repeats.
+MapRow measure_map(const ps::OrbitParams& paper, const std::vector<ps::SpeciesSpec>& species, const BenchPsFlags& flags,
+                   Progress& progress, double& done) {
   MapRow map;
   map.points = std::size_t(flags.map_points);
   map.species = species.size();
@@ -215,17 +212,11 @@ void run_bench_ps(BenchPsFlags flags, const Invocation& invocation) {
     }
     map.seconds = median(times);
   }
+  return map;
+}
 
-  // (c) brute force at each spacing.
-  std::vector<BruteRow> brute;
-  for (std::size_t s = 0; s < species.size(); ++s)
-    for (const double spacing : flags.spacings) {
-      brute.push_back(brute_force(with_restitution(paper, species[s].restitution), species[s].name, spacing, flags, exact[s]));
-      progress.update(++done);
-    }
-  progress.finish();
-
-  // ---- report ------------------------------------------------------------------------
+void print_report(const BenchPsFlags& flags, const std::vector<ExactRow>& exact, const MapRow& map,
+                  const std::vector<BruteRow>& brute) {
   fmt::print("exact windows (ps::find_windows, every end root-found on its boundary condition) at H = 0.5, f = 50, "
              "g = 980; median of {} repeat{}\n",
              flags.repeats, flags.repeats == 1 ? "" : "s");
@@ -269,43 +260,67 @@ void run_bench_ps(BenchPsFlags flags, const Invocation& invocation) {
                  finest->seconds / r.seconds, finest->spacing);
   }
 
-  if (!flags.csv.empty()) {
-    const std::filesystem::path path = flags.csv;
-    const std::filesystem::path dir = path.parent_path();
-    OutputBatch batch(dir.empty() ? std::filesystem::path(".") : dir);
-    Metadata metadata = run_metadata(invocation, "");
-    metadata.push_back({"bench.parameters", "H = 0.5, f = 50, g = 980; A eps = 0.5, B eps = 0.8", ""});
-    metadata.push_back({"bench.repeats", std::to_string(flags.repeats), ""});
-    metadata.push_back({"bench.map_points", std::to_string(flags.map_points), "frequencies, 20 to 1000 log"});
-    metadata.push_back({"bench.brute.beads", std::to_string(flags.beads), "per Gamma"});
-    metadata.push_back({"bench.brute.periods", fmt::format("{} + {}", flags.transient, flags.record), "periods"});
-    metadata.push_back({"bench.brute.scan", fmt::format("{}, {}", format_number(flags.scan[0]), format_number(flags.scan[1])),
-                        "bead diameters"});
-    metadata.push_back({"bench.brute.tolerance", format_number(flags.tolerance), "rad"});
-    metadata.push_back({"columns", "benchmark: exact | map | brute; species; spacing: the brute-force grid spacing; "
-                                   "work: Gamma values (brute), windows (map), orbit evaluations (exact); seconds: median "
-                                   "(exact, map) or one run (brute); low, high: the window found; error: the reported "
-                                   "bound (exact, map) or the spacing (brute); low_minus_unique, high_minus_unique, "
-                                   "low_minus_attractor: differences from the exact ends",
-                        ""});
-    {
-      CsvWriter csv(batch.stage(path.filename().string()), metadata,
-                    {"benchmark", "species", "spacing", "work", "seconds", "low", "high", "error", "low_minus_unique",
-                     "high_minus_unique", "low_minus_attractor"});
-      for (const auto& r : exact) {
-        const bool u = !r.report.unique.empty();
-        csv.row("exact", r.species, kNaN, r.report.orbit_evaluations, r.seconds,
-                u ? r.report.unique.front().low.gamma : kNaN, u ? r.report.unique.back().high.gamma : kNaN, r.error,
-                0.0, 0.0, kNaN);
-      }
-      csv.row("map", "A,B", kNaN, map.points * map.species, map.seconds, kNaN, kNaN, map.max_error, kNaN, kNaN, kNaN);
-      for (const auto& b : brute)
-        csv.row("brute", b.species, b.spacing, b.gammas, b.seconds, b.low.value_or(kNaN), b.high.value_or(kNaN),
-                b.spacing, b.low_vs_unique, b.high_vs_unique, b.low_vs_attractor);
-      csv.close();
+}
+
+void write_csv(const BenchPsFlags& flags, const Invocation& invocation, const std::vector<ExactRow>& exact,
+               const MapRow& map, const std::vector<BruteRow>& brute) {
+  const std::filesystem::path path = flags.csv;
+  const std::filesystem::path dir = path.parent_path();
+  OutputBatch batch(dir.empty() ? std::filesystem::path(".") : dir);
+  Metadata metadata = run_metadata(invocation, "");
+  metadata.push_back({"bench.parameters", "H = 0.5, f = 50, g = 980; A eps = 0.5, B eps = 0.8", ""});
+  metadata.push_back({"bench.repeats", std::to_string(flags.repeats), ""});
+  metadata.push_back({"bench.map_points", std::to_string(flags.map_points), "frequencies, 20 to 1000 log"});
+  metadata.push_back({"bench.brute.beads", std::to_string(flags.beads), "per Gamma"});
+  metadata.push_back({"bench.brute.periods", fmt::format("{} + {}", flags.transient, flags.record), "periods"});
+  metadata.push_back({"bench.brute.scan", fmt::format("{}, {}", format_number(flags.scan[0]), format_number(flags.scan[1])),
+                      "bead diameters"});
+  metadata.push_back({"bench.brute.tolerance", format_number(flags.tolerance), "rad"});
+  metadata.push_back({"columns", "benchmark: exact | map | brute; species; spacing: the brute-force grid spacing; "
+                                 "work: Gamma values (brute), windows (map), orbit evaluations (exact); seconds: median "
+                                 "(exact, map) or one run (brute); low, high: the window found; error: the reported "
+                                 "bound (exact, map) or the spacing (brute); low_minus_unique, high_minus_unique, "
+                                 "low_minus_attractor: differences from the exact ends",
+                      ""});
+  {
+    CsvWriter csv(batch.stage(path.filename().string()), metadata,
+                  {"benchmark", "species", "spacing", "work", "seconds", "low", "high", "error", "low_minus_unique",
+                   "high_minus_unique", "low_minus_attractor"});
+    for (const auto& r : exact) {
+      const bool u = !r.report.unique.empty();
+      csv.row("exact", r.species, kNaN, r.report.orbit_evaluations, r.seconds,
+              u ? r.report.unique.front().low.gamma : kNaN, u ? r.report.unique.back().high.gamma : kNaN, r.error,
+              0.0, 0.0, kNaN);
     }
-    for (const auto& p : batch.commit()) fmt::print("wrote {}\n", p.string());
+    csv.row("map", "A,B", kNaN, map.points * map.species, map.seconds, kNaN, kNaN, map.max_error, kNaN, kNaN, kNaN);
+    for (const auto& b : brute)
+      csv.row("brute", b.species, b.spacing, b.gammas, b.seconds, b.low.value_or(kNaN), b.high.value_or(kNaN),
+              b.spacing, b.low_vs_unique, b.high_vs_unique, b.low_vs_attractor);
+    csv.close();
   }
+  for (const auto& p : batch.commit()) fmt::print("wrote {}\n", p.string());
+}
+
+void run_bench_ps(BenchPsFlags flags, const Invocation& invocation) {
+  check_flags(flags);
+  const ps::OrbitParams paper;  // H = 0.5, f = 50, g = 980
+  const std::vector<ps::SpeciesSpec> species = {{"A", 0.5}, {"B", 0.8}};
+
+  const double steps = double(species.size()) * (2.0 + double(flags.spacings.size())) + double(flags.repeats);
+  Progress progress("bench ps", steps, "measurements", ProgressOptions{.quiet = flags.quiet});
+  double done = 0.0;
+  const std::vector<ExactRow> exact = measure_exact(paper, species, flags, progress, done);
+  const MapRow map = measure_map(paper, species, flags, progress, done);
+  // (c) brute force at each spacing.
+  std::vector<BruteRow> brute;
+  for (std::size_t s = 0; s < species.size(); ++s)
+    for (const double spacing : flags.spacings) {
+      brute.push_back(brute_force(with_restitution(paper, species[s].restitution), species[s].name, spacing, flags, exact[s]));
+      progress.update(++done);
+    }
+  progress.finish();
+  print_report(flags, exact, map, brute);
+  if (!flags.csv.empty()) write_csv(flags, invocation, exact, map, brute);
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ void register_simulate(CLI::App& app, const Invocation& invocation);
 /// `syncseg phase-diagram [scene.toml] [--resume] [--jobs N]`: Fig. 7 by simulation, against the prediction.
 void register_phase_diagram(CLI::App& app, const Invocation& invocation);
 
-/// `syncseg bench <what>`: the group of benchmarks (bench.cpp).
+/// `syncseg bench <what>`: the group of benchmarks (commands/bench/).
 void register_bench(CLI::App& app, const Invocation& invocation);
 /// `syncseg bench core`: first-contact solves/s and one-bead collisions/s with the error achieved.
 void register_bench_core(CLI::App& bench, const Invocation& invocation);

@@ -14,55 +14,26 @@
 #include <type_traits>
 #include <vector>
 
+#include "syncseg/edmd/serialize.hpp"
 #include "syncseg/edmd/simulation.hpp"
 
 namespace syncseg::tools {
 
-/// Raw little-endian-as-the-host binary packing of trivially copyable values.
-class BinaryWriter {
+/// The project's one serializer (edmd/serialize.hpp), with what a run record adds: the
+/// final state of every bead.
+class BinaryWriter : public edmd::BinaryWriter {
  public:
-  template <class T>
-  void put(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    bytes_.append(reinterpret_cast<const char*>(&v), sizeof(T));
-  }
-  void put_string(std::string_view s) {
-    put(std::uint64_t(s.size()));
-    bytes_.append(s.data(), s.size());
-  }
+  using edmd::BinaryWriter::BinaryWriter;
   void put_beads(const std::vector<edmd::Simulation::BeadView>& beads);
-  const std::string& bytes() const noexcept { return bytes_; }
-  std::string take() { return std::move(bytes_); }
-
- private:
-  std::string bytes_;
 };
 
-/// Reads what BinaryWriter wrote; a short or corrupt file throws std::runtime_error.
-class BinaryReader {
+class BinaryReader : public edmd::BinaryReader {
  public:
-  explicit BinaryReader(std::string_view bytes) : bytes_(bytes) {}
-  template <class T>
-  T get() {
-    static_assert(std::is_trivially_copyable_v<T>);
-    need(sizeof(T));
-    T v;
-    std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return v;
-  }
-  std::string get_string();
+  using edmd::BinaryReader::BinaryReader;
   std::vector<edmd::Simulation::BeadView> get_beads();
-  bool done() const noexcept { return pos_ == bytes_.size(); }
-
- private:
-  void need(std::size_t n) const;
-  std::string_view bytes_;
-  std::size_t pos_ = 0;
 };
 
-/// 64-bit FNV-1a.
-std::uint64_t fnv1a(std::string_view bytes) noexcept;
+using edmd::fnv1a;
 
 /// Which subcommand wrote a checkpoint: the frame says so, and one subcommand refuses
 /// another's checkpoint by name (their payloads differ).
