@@ -2,16 +2,14 @@
 // crossing, a lift-off, or the Recheck / stale pair that only re-predicts), then
 // re-predicting only what it changed.
 #include <cmath>
-#include <numbers>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/impact.hpp"
 #include "syncseg/core/riding.hpp"
 #include "simulation_internal.hpp"
 
 namespace syncseg::edmd {
 namespace {
-
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 // A plate impact sequence whose remaining duration is below this many periods is summed
 // into riding (core's chattering criterion).
@@ -128,7 +126,7 @@ void Simulation::impact_plate(std::uint32_t i, core::Plate plate) {
   if (!plate_observers_.empty()) {
     PlateImpact pi;
     pi.time = time();
-    pi.phase = std::fmod(phase, kTwoPi);
+    pi.phase = std::fmod(phase, core::kTwoPi);
     pi.i = id_[i];
     pi.species = species_[i];
     pi.plate = plate;

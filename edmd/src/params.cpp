@@ -1,10 +1,10 @@
 #include "syncseg/edmd/params.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <numeric>
 #include <string>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/edmd/serialize.hpp"
 
 namespace syncseg::edmd {
@@ -109,7 +109,7 @@ SystemParams elastic_cube(std::int64_t n, double packing_fraction, std::uint64_t
   p.seed = seed;
   p.initial_speed = 1.0;
   // n π/6 = φ L³
-  p.box = std::cbrt(double(n) * std::numbers::pi / (6.0 * packing_fraction));
+  p.box = std::cbrt(double(n) * core::kPi / (6.0 * packing_fraction));
   return p;
 }
 

@@ -1,10 +1,10 @@
 // Predictions: from a bead's state at now, its next pair collision (straight pairs by
 // a quadratic, pairs with a riding bead by conservative stepping), cell crossing and
 // plate impact or lift-off; and the scans of the cells around it that find the pairs.
-#include <boost/math/policies/policy.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <limits>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/core/riding.hpp"
 #include "simulation_internal.hpp"
 
@@ -24,10 +24,6 @@ constexpr int kMaxLiftoffNudges = 64;
 // this: the rounding of f for positions up to ~10³ diameters is ~1e-13, and the bounce of a
 // pressed pair after a probe collision lifts f by ~1e-10.
 constexpr double kApartNoise = 1e-12;
-
-using QuietPolicy = boost::math::policies::policy<
-    boost::math::policies::evaluation_error<boost::math::policies::ignore_error>,
-    boost::math::policies::domain_error<boost::math::policies::ignore_error>>;
 
 }  // namespace
 
@@ -121,7 +117,7 @@ double Simulation::riding_pair_time(const Bead& a, std::uint32_t i, std::uint32_
       boost::uintmax_t iters = 100;
       const double tol = 1e-15 * params_.period();
       auto close = [tol](double x, double y) { return std::abs(y - x) <= tol; };
-      const auto r = boost::math::tools::toms748_solve(fs, s, s_next, gap, fn - level, close, iters, QuietPolicy());
+      const auto r = boost::math::tools::toms748_solve(fs, s, s_next, gap, fn - level, close, iters, core::QuietPolicy());
       return t0 + r.second;
     }
     s = s_next;

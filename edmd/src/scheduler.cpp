@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <utility>
+
+#include "syncseg/core/constants.hpp"
 
 namespace syncseg::edmd {
 namespace {
 constexpr std::size_t kArity = 4;
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Keys per bucket at a rebuild: the heap stays a few entries deep.
 constexpr std::size_t kKeysPerBucket = 16;
 // The calendar spans this many median lead times: with roughly exponential leads, ~94 %
@@ -31,11 +31,11 @@ void Scheduler::reset(std::size_t beads) {
   buckets_in_use_ = 0;
   current_ = 0;
   updates_since_rebuild_ = 0;
-  for (std::size_t i = 0; i < beads; ++i) bin_push(kNeverBin, {kInfinity, std::uint32_t(i)});
+  for (std::size_t i = 0; i < beads; ++i) bin_push(kNeverBin, {core::kInf, std::uint32_t(i)});
 }
 
 std::uint32_t Scheduler::bin_of(double time) const noexcept {
-  if (time == kInfinity) return kNeverBin;
+  if (time == core::kInf) return kNeverBin;
   if (buckets_in_use_ == 0) return kHeap;
   const double x = (time - origin_) * inverse_width_;  // monotone in time: the order is kept
   if (!(x < double(buckets_in_use_))) return kOverflow;
@@ -96,7 +96,7 @@ std::uint32_t Scheduler::top() const noexcept {
   return never_.empty() ? 0 : best;
 }
 
-double Scheduler::top_time() const noexcept { return heap_.empty() ? kInfinity : heap_[0].time; }
+double Scheduler::top_time() const noexcept { return heap_.empty() ? core::kInf : heap_[0].time; }
 
 double Scheduler::time(std::uint32_t i) const noexcept {
   const Place p = place_[i];
@@ -146,7 +146,7 @@ void Scheduler::rebuild() noexcept {
   if (never_.capacity() > 2 * never_.size() + 64) never_.shrink_to_fit();  // all of them after reset()
   const std::size_t m = all.size();  // finite keys only: infinite ones stay in never_
   if (m == 0) return;
-  double earliest = kInfinity;
+  double earliest = core::kInf;
   for (const Entry& e : all) earliest = std::min(earliest, e.time);
   auto median = all.begin() + std::ptrdiff_t(m / 2);
   std::nth_element(all.begin(), median, all.end(),

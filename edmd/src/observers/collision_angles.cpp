@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <numbers>
 #include <stdexcept>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/edmd/serialize.hpp"
 
 namespace syncseg::edmd {
@@ -32,14 +31,14 @@ std::size_t CollisionAngleObserver::pair_index(std::size_t a, std::size_t b) con
 }
 
 double CollisionAngleObserver::bin_centre(int k) const noexcept {
-  return (k + 0.5) * 0.5 * std::numbers::pi / options_.bins;
+  return (k + 0.5) * 0.5 * core::kPi / options_.bins;
 }
 
 void CollisionAngleObserver::on_pair(const PairCollision& c) {
   if (c.time < options_.start) return;
   const std::size_t p = pair_index(c.species_i, c.species_j);
   const double theta = std::asin(std::min(1.0, std::abs(c.normal[2])));
-  const int k = std::clamp(int(theta / (0.5 * std::numbers::pi) * options_.bins), 0, options_.bins - 1);
+  const int k = std::clamp(int(theta / (0.5 * core::kPi) * options_.bins), 0, options_.bins - 1);
   ++counts_[p][std::size_t(k)];
   angle_sum_[p] += theta;
   if (c.held) {
@@ -58,7 +57,7 @@ void CollisionAngleObserver::on_pair(const PairCollision& c) {
 std::vector<double> CollisionAngleObserver::effective_restitution(std::size_t pair) const {
   std::vector<double> out(std::size_t(options_.bins));
   for (std::size_t k = 0; k < out.size(); ++k)
-    out[k] = eff_n_[pair][k] ? eff_sum_[pair][k] / double(eff_n_[pair][k]) : std::numeric_limits<double>::quiet_NaN();
+    out[k] = eff_n_[pair][k] ? eff_sum_[pair][k] / double(eff_n_[pair][k]) : core::kNaN;
   return out;
 }
 
@@ -76,7 +75,7 @@ std::int64_t CollisionAngleObserver::total_held(std::size_t pair) const {
 
 double CollisionAngleObserver::mean_angle(std::size_t pair) const {
   const std::int64_t n = total(pair);
-  return n ? angle_sum_[pair] / double(n) : std::numeric_limits<double>::quiet_NaN();
+  return n ? angle_sum_[pair] / double(n) : core::kNaN;
 }
 
 void CollisionAngleObserver::save(std::ostream& stream) const {

@@ -1,8 +1,8 @@
 #include "syncseg/edmd/observers/plate_phases.hpp"
 
 #include <algorithm>
-#include <numbers>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/edmd/serialize.hpp"
 
 namespace syncseg::edmd {
@@ -15,7 +15,7 @@ PlatePhaseObserver::PlatePhaseObserver(std::size_t species, int bins, double sta
 
 void PlatePhaseObserver::on_plate(const PlateImpact& p) {
   if (p.time < start_) return;
-  const int k = std::clamp(int(p.phase / (2.0 * std::numbers::pi) * bins_), 0, bins_ - 1);
+  const int k = std::clamp(int(p.phase / core::kTwoPi * bins_), 0, bins_ - 1);
   ++counts_[2 * p.species + (p.plate == core::Plate::Top ? 1 : 0)][std::size_t(k)];
 }
 

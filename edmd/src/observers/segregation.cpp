@@ -1,25 +1,20 @@
 #include "syncseg/edmd/observers/segregation.hpp"
 
-#include "syncseg/edmd/serialize.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <istream>
 #include <limits>
-#include <numbers>
 #include <numeric>
 #include <ostream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 
+#include "syncseg/core/constants.hpp"
+#include "syncseg/edmd/serialize.hpp"
+
 namespace syncseg::edmd {
-namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-}  // namespace
 
 void SegregationOptions::validate(double box) const {
   core::require_in_closed("observe.segregation.tile", tile, 1.0, 0.5 * box);
@@ -87,16 +82,16 @@ double SegregationObserver::correlation_length(const std::vector<double>& psi) c
       std::complex<double> sum = 0.0;
       for (int y = 0; y < G; ++y)
         for (int x = 0; x < G; ++x) {
-          const double arg = 2.0 * std::numbers::pi * (mx * x + my * y) / G;
+          const double arg = core::kTwoPi * (mx * x + my * y) / G;
           sum += f[std::size_t(y * G + x)] * std::exp(-I * arg);
         }
       const double S = std::norm(sum);
-      const double k = 2.0 * std::numbers::pi * m / (G * cell);
+      const double k = core::kTwoPi * m / (G * cell);
       num += k * S;
       den += S;
     }
-  if (!(den > 0.0)) return kNaN;
-  return 2.0 * std::numbers::pi / (num / den);
+  if (!(den > 0.0)) return core::kNaN;
+  return core::kTwoPi / (num / den);
 }
 
 void SegregationObserver::on_sample(const Simulation& sim) {
@@ -116,7 +111,7 @@ void SegregationObserver::on_sample(const Simulation& sim) {
     ++total[std::size_t(tile[i])];
     first[std::size_t(tile[i])] += label[i];
   }
-  field_.assign(std::size_t(G * G), kNaN);
+  field_.assign(std::size_t(G * G), core::kNaN);
   for (std::size_t k = 0; k < field_.size(); ++k)
     if (total[k] > 0) field_[k] = (2.0 * first[k] - total[k]) / double(total[k]);
 
@@ -213,7 +208,7 @@ std::vector<double> SegregationObserver::mobility(bool late) const {
   const auto& sum = late ? mob_late_ : mob_early_;
   const auto& cnt = late ? mob_late_n_ : mob_early_n_;
   std::vector<double> m(sum.size());
-  for (std::size_t b = 0; b < sum.size(); ++b) m[b] = cnt[b] ? sum[b] / double(cnt[b]) : kNaN;
+  for (std::size_t b = 0; b < sum.size(); ++b) m[b] = cnt[b] ? sum[b] / double(cnt[b]) : core::kNaN;
   return m;
 }
 

@@ -1,8 +1,8 @@
 #include "syncseg/edmd/observers/snapshots.hpp"
 
 #include <algorithm>
-#include <limits>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/edmd/serialize.hpp"
 
 namespace syncseg::edmd {
@@ -14,7 +14,7 @@ SnapshotObserver::SnapshotObserver(std::vector<double> times) : times_(std::move
 }
 
 double SnapshotObserver::next_sample() const {
-  return next_ < times_.size() ? times_[next_] : std::numeric_limits<double>::infinity();
+  return next_ < times_.size() ? times_[next_] : core::kInf;
 }
 
 void SnapshotObserver::on_sample(const Simulation& sim) {
