@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "syncseg/core/random.hpp"
 #include "simulation_internal.hpp"
 
 namespace syncseg::edmd {
@@ -129,9 +130,10 @@ void Simulation::place_beads() {
   species_.clear();
   for (std::size_t s = 0; s < params_.counts.size(); ++s)
     species_.insert(species_.end(), std::size_t(params_.counts[s]), std::uint8_t(s));
-  std::shuffle(species_.begin(), species_.end(), rng_);
+  // core's draws, not std::shuffle and std::uniform_real_distribution, whose output the
+  // standard leaves to each library: a seed places the same beads with any of them.
+  core::shuffle(species_, rng_);
 
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   const int dims = geometry_ == Geometry::Bilayer ? 2 : 3;
   // A simple lattice with spacing a >= 1 and each bead jittered within (a - 1)/2: no
   // overlaps whatever the jitter. (Random sequential addition jams near area fraction
@@ -142,25 +144,25 @@ void Simulation::place_beads() {
     throw core::ParameterError("beads", double(n), "few enough for a lattice of spacing >= 1 in the box");
   std::vector<std::int64_t> sites(std::size_t(std::pow(per_axis, dims)));
   std::iota(sites.begin(), sites.end(), 0);
-  std::shuffle(sites.begin(), sites.end(), rng_);
+  core::shuffle(sites, rng_);
   const double slack = 0.5 * (spacing - 1.0);
   for (std::size_t i = 0; i < beads_.size(); ++i) {
     const std::int64_t s = sites[i];
     const int ix = int(s % per_axis), iy = int((s / per_axis) % per_axis), iz = int(s / per_axis / per_axis);
     Bead& b = beads_[i];
-    b.x = (ix + 0.5) * spacing + slack * (2.0 * unit(rng_) - 1.0);
-    b.y = (iy + 0.5) * spacing + slack * (2.0 * unit(rng_) - 1.0);
+    b.x = (ix + 0.5) * spacing + slack * (2.0 * core::uniform01(rng_) - 1.0);
+    b.y = (iy + 0.5) * spacing + slack * (2.0 * core::uniform01(rng_) - 1.0);
     if (dims == 3) {
-      b.z = (iz + 0.5) * spacing + slack * (2.0 * unit(rng_) - 1.0);
+      b.z = (iz + 0.5) * spacing + slack * (2.0 * core::uniform01(rng_) - 1.0);
     } else {
       // Anywhere between the plates (at t = 0 they are at their mid stroke), off the plates.
       const double margin = 1e-6 * params_.room;
-      b.z = margin + (params_.room - 2.0 * margin) * unit(rng_);
+      b.z = margin + (params_.room - 2.0 * margin) * core::uniform01(rng_);
     }
     const double v = params_.initial_speed;
-    b.vx = v * (2.0 * unit(rng_) - 1.0);
-    b.vy = v * (2.0 * unit(rng_) - 1.0);
-    b.vz = v * (2.0 * unit(rng_) - 1.0);
+    b.vx = v * (2.0 * core::uniform01(rng_) - 1.0);
+    b.vy = v * (2.0 * core::uniform01(rng_) - 1.0);
+    b.vz = v * (2.0 * core::uniform01(rng_) - 1.0);
     b.t = 0.0;
   }
   if (dims == 3) {  // zero total momentum in the cube

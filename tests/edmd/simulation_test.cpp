@@ -142,6 +142,28 @@ TEST_CASE("simulation: the initial state is valid and well mixed", "[simulation]
   CHECK(sim.report().find("784 beads") != std::string::npos);
 }
 
+TEST_CASE("simulation: a seed places the same beads with any standard library", "[simulation]") {
+  // Known answers of core's portable draws (shuffle, uniform01) on mt19937_64: with
+  // std::shuffle and std::uniform_real_distribution they were libstdc++'s own.
+  SystemParams p = paper_bilayer();
+  p.box = 10.0, p.counts = {20, 20}, p.seed = 3;
+  const Simulation sim(p);
+  std::string species(40, '?');
+  for (std::uint32_t i = 0; i < 40; ++i) {
+    const Simulation::BeadView b = sim.bead(i);
+    species[b.id] = char('0' + b.species);
+    if (b.id == 21) {
+      CHECK(b.x == 0x1.8216a1ae93557p-1);
+      CHECK(b.y == 0x1.b81708d815881p-1);
+      CHECK(b.z == 0x1.7267a0e9e5c62p-3);
+      CHECK(b.vx == -0x1.595c78f0685ecp+4);
+      CHECK(b.vy == 0x1.631058d27b03fp+1);
+      CHECK(b.vz == 0x1.3ecfe6ca77b44p+0);
+    }
+  }
+  CHECK(species == "0101011001101000101011011011001000011101");
+}
+
 TEST_CASE("simulation: the cube starts with zero total momentum", "[simulation]") {
   Simulation sim(elastic_cube(500, 0.05, 3));
   double px = 0, py = 0, pz = 0, scale = 0;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "syncseg/core/constants.hpp"
+#include "syncseg/core/random.hpp"
 #include "syncseg/edmd/serialize.hpp"
 
 namespace syncseg::edmd {
@@ -123,7 +124,7 @@ void SegregationObserver::on_sample(const Simulation& sim) {
   last_relabelled_.assign(std::size_t(options_.relabellings), 0.0);
   std::vector<std::uint8_t> shuffled = label;
   for (int m = 0; m < options_.relabellings; ++m) {
-    std::shuffle(shuffled.begin(), shuffled.end(), rng);
+    core::shuffle(shuffled, rng);  // the same permutations with any standard library
     std::vector<int> f2(first.size(), 0);
     for (std::size_t i = 0; i < n; ++i) f2[std::size_t(tile[i])] += shuffled[i];
     last_relabelled_[std::size_t(m)] = statistic(f2, total);
