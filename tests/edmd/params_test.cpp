@@ -7,11 +7,10 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
-#include <limits>
-#include <numbers>
 #include <string>
 #include <vector>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/edmd/params.hpp"
 #include "syncseg/edmd/simulation.hpp"
 
@@ -20,7 +19,7 @@ using namespace syncseg::edmd;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using core::kNaN;
 
 bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
@@ -91,7 +90,7 @@ TEST_CASE("params: elastic_cube has the requested packing fraction, no gravity, 
   CHECK(p.restitution.plate[0] == 1.0);
   CHECK(p.restitution.pair[0][0] == 1.0);
   // n beads of volume π/6 fill a fraction φ of L³ (to the rounding of a cube root).
-  const double measured = double(n) * std::numbers::pi / 6.0 / std::pow(p.box, 3);
+  const double measured = double(n) * core::kPi / 6.0 / std::pow(p.box, 3);
   CHECK(measured == Approx(phi).epsilon(1e-13));
 }
 

@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <numbers>
 #include <numeric>
 #include <sstream>
 
@@ -15,7 +14,7 @@ using namespace syncseg;
 using namespace syncseg::edmd;
 
 namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using core::kTwoPi;
 
 PlateImpact impact(double phase, std::uint8_t species, core::Plate plate, double time = 1.0) {
   PlateImpact p;

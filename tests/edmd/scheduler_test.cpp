@@ -5,18 +5,18 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <limits>
 #include <random>
 #include <set>
 #include <utility>
 #include <vector>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/edmd/scheduler.hpp"
 
 using namespace syncseg::edmd;
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using syncseg::core::kInf;
 
 // The bead the queue must return: smallest time, then smallest index.
 std::uint32_t brute_top(const std::vector<double>& t) {

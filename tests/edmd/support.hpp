@@ -6,18 +6,18 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "syncseg/core/constants.hpp"
 #include "syncseg/edmd/params.hpp"
 #include "syncseg/edmd/simulation.hpp"
 
 namespace syncseg::edmd::test {
 
-inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using core::kTwoPi;
 inline constexpr double kRound = std::numeric_limits<double>::epsilon();
 
 /// Bytes before the first array of Simulation::save's layout (magic, version, parameters'
@@ -89,7 +89,7 @@ class EventLog : public Observer {
   double worst_backwards = 0.0;   ///< by how much
   std::int64_t non_finite = 0, bad_phase = 0;
   double max_normal_error = 0.0;
-  double first = std::numeric_limits<double>::quiet_NaN(), last = -std::numeric_limits<double>::infinity();
+  double first = core::kNaN, last = -core::kInf;
 
  private:
   void note(double t) {
