@@ -185,11 +185,7 @@ void run_bounce(const BounceFlags& flags, const Invocation& invocation) {
     std::cout << format_schema(bounce_scene_schema());
     return;
   }
-  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
-  doc.check(bounce_scene_schema());  // the file's own problems first, with its line numbers
-  flags.keys.apply(doc);
-  apply_observe(doc, flags.observe, kObservables);
-  doc.check(bounce_scene_schema());  // then the flags' values
+  SceneDocument doc = load_scene(flags.scene, bounce_scene_schema(), flags.keys, flags.observe, kObservables);
   const BounceScene scene = read_bounce_scene(doc);
   const core::EnsembleSpec& spec = scene.ensemble;
 

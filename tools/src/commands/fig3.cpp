@@ -373,10 +373,7 @@ void run_fig3(const Fig3Flags& flags, const Invocation& invocation) {
     std::cout << format_schema(fig3_scene_schema());
     return;
   }
-  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
-  doc.check(fig3_scene_schema());
-  flags.keys.apply(doc);
-  doc.check(fig3_scene_schema());
+  SceneDocument doc = load_scene(flags.scene, fig3_scene_schema(), flags.keys);
   const Fig3Scene scene = read_fig3_scene(doc, flags.no_figure);
   const Fig3Result result = compute_fig3(scene, flags.quiet);
   OutputBatch batch(scene.output_dir);

@@ -125,10 +125,7 @@ void run_orbit(const OrbitFlags& flags, const Invocation& /*invocation*/) {
     std::cout << format_schema(orbit_scene_schema());
     return;
   }
-  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
-  doc.check(orbit_scene_schema());
-  flags.keys.apply(doc);
-  doc.check(orbit_scene_schema());
+  SceneDocument doc = load_scene(flags.scene, orbit_scene_schema(), flags.keys);
 
   const std::string name = ps_scene_name(doc, "orbit");
   const ps::OrbitParams base = read_orbit_params(doc);

@@ -291,10 +291,7 @@ void run_window(const WindowFlags& flags, const Invocation& invocation) {
     std::cout << format_schema(window_scene_schema());
     return;
   }
-  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
-  doc.check(window_scene_schema());
-  flags.keys.apply(doc);
-  doc.check(window_scene_schema());
+  SceneDocument doc = load_scene(flags.scene, window_scene_schema(), flags.keys);
 
   WindowRun run;
   run.name = ps_scene_name(doc, "window");

@@ -421,11 +421,7 @@ void run_map(const MapFlags& flags, const Invocation& invocation) {
     std::cout << format_schema(map_scene_schema());
     return;
   }
-  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
-  doc.check(map_scene_schema());
-  flags.keys.apply(doc);
-  apply_observe(doc, flags.observe, kObservables);
-  doc.check(map_scene_schema());
+  SceneDocument doc = load_scene(flags.scene, map_scene_schema(), flags.keys, flags.observe, kObservables);
 
   const std::string name = ps_scene_name(doc, "windows_map");
   const ps::OrbitParams base = read_orbit_params(doc);

@@ -48,4 +48,14 @@ void apply_observe(SceneDocument& doc, const std::vector<std::string>& what, con
   }
 }
 
+SceneDocument load_scene(const std::string& file, const TableSpec& schema, const SceneFlags& flags,
+                         const std::vector<std::string>& observe, const std::vector<std::string>& observables) {
+  SceneDocument doc = file.empty() ? SceneDocument::empty() : SceneDocument::from_file(file);
+  doc.check(schema);
+  flags.apply(doc);
+  apply_observe(doc, observe, observables);
+  doc.check(schema);
+  return doc;
+}
+
 }  // namespace syncseg::tools

@@ -65,4 +65,12 @@ class SceneFlags {
 /// --observe a,b: add the tables observe.a, observe.b (each must be one of `allowed`).
 void apply_observe(SceneDocument& doc, const std::vector<std::string>& what, const std::vector<std::string>& allowed);
 
+/// The scene a subcommand runs: the file (none: every key at its default) checked against
+/// `schema` (the file's own problems first, with its line numbers), then amended by the
+/// flags given and by --observe `observe` (each one of `observables`), then checked again
+/// (the flags' values).
+SceneDocument load_scene(const std::string& file, const TableSpec& schema, const SceneFlags& flags,
+                         const std::vector<std::string>& observe = {},
+                         const std::vector<std::string>& observables = {});
+
 }  // namespace syncseg::tools
