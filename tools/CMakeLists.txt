@@ -52,6 +52,13 @@ add_library(syncseg_tools STATIC
   src/figures/simulate.cpp
   # run/: carrying simulations through: checkpoints.
   src/run/checkpoint.cpp
+  # observers/: one binding per edmd observer of `simulate` (keys, reading, runs, checkpoint, outputs).
+  src/observers/binding.cpp
+  src/observers/observers.cpp
+  src/observers/snapshots.cpp
+  src/observers/collision_angles.cpp
+  src/observers/plate_phases.cpp
+  src/observers/segregation.cpp
   # jobs/: many independent runs (a sweep's) on threads, with their results collected.
   src/jobs/jobs.cpp
   # commands/: one file (or folder) per subcommand: flags -> scene -> library -> outputs.

@@ -9,6 +9,8 @@ syncseg_add_test(tools_output_test SOURCES tools_output_test.cpp LIBS syncseg_to
 syncseg_add_test(tools_jobs_test SOURCES tools_jobs_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_contact_reference_test SOURCES tools_contact_reference_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_json_test SOURCES tools_json_test.cpp LIBS syncseg_tools)
+# The observer bindings of `syncseg simulate`: schema, --observe, checkpoint places, resume.
+syncseg_add_test(tools_observers_test SOURCES tools_observers_test.cpp LIBS syncseg_tools)
 
 # The end-to-end test runs the built program; its path comes through a generated header
 # (not a -D flag, which would not match the precompiled Catch2 header's flags).

@@ -25,6 +25,7 @@
 #include "syncseg/tools/cli/errors.hpp"
 #include "syncseg/tools/cli/text.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
+#include "syncseg/tools/observers/observers.hpp"
 #include "syncseg/tools/scene/simulate_scene.hpp"
 
 namespace fs = std::filesystem;
@@ -39,11 +40,15 @@ using syncseg_test::Workspace;
 
 namespace {
 
-SimulateScene read_scene(const std::string& text, std::vector<std::string> species = {"A", "B"}) {
+SimulateSetup read_setup(const std::string& text, std::vector<std::string> species = {"A", "B"}) {
   SceneDocument doc = SceneDocument::from_string(text, "scene.toml");
-  const auto schema = simulate_scene_schema(species);
+  const auto schema = simulate_schema(species);
   doc.check(*schema);
-  return read_simulate_scene(doc);
+  return read_simulate(doc);
+}
+
+SimulateScene read_scene(const std::string& text, std::vector<std::string> species = {"A", "B"}) {
+  return read_setup(text, std::move(species)).scene;
 }
 
 std::string error_of(const std::string& text, std::vector<std::string> species = {"A", "B"}) {
@@ -115,7 +120,8 @@ dir = "results"
 // ---- the scene ---------------------------------------------------------------------------
 
 TEST_CASE("simulate scene: the defaults are the paper's bilayer") {
-  const SimulateScene s = read_scene("");
+  const SimulateSetup setup = read_setup("");
+  const SimulateScene& s = setup.scene;
   CHECK(s.system.total() == 3136);
   CHECK(s.system.counts == std::vector<std::int64_t>{1568, 1568});
   CHECK(s.system.box == 60.0);
@@ -131,8 +137,8 @@ TEST_CASE("simulate scene: the defaults are the paper's bilayer") {
   CHECK(s.runs == 1);
   CHECK(s.checkpoint_interval == 4.5);  // t_end / 20
   CHECK(s.checkpoint == fs::path("out/simulate/checkpoint.bin"));
-  CHECK_FALSE(s.snapshots);
-  CHECK_FALSE(s.segregation);
+  CHECK_FALSE(setup.observers.find("snapshots"));
+  CHECK_FALSE(setup.observers.find("segregation"));
 }
 
 TEST_CASE("simulate scene: species counts from fractions or per species, pairs either way round") {
@@ -171,9 +177,10 @@ TEST_CASE("simulate scene: bad values name the file, the line and the key") {
 
 TEST_CASE("simulate scene: default snapshot times a short run does not reach are dropped with a note") {
   // As with --observe snapshots: the table without its times takes the paper's 0 .. 90.
-  const SimulateScene scene = read_scene("[run]\nt_end = 20\n[observe.snapshots]\n");
-  REQUIRE(scene.snapshots);
-  CHECK(scene.snapshots->times == std::vector<double>{0.0, 15.0});
+  const SimulateSetup setup = read_setup("[run]\nt_end = 20\n[observe.snapshots]\n");
+  const SimulateScene& scene = setup.scene;
+  REQUIRE(setup.observers.find("snapshots"));
+  CHECK(scene.resolved.at("observe.snapshots.times") == "[0, 15]");
   REQUIRE(scene.notes.size() == 1);
   CHECK_THAT(scene.notes[0], Contains("snapshots at t = 30, 50, 80, 90 dropped"));
   // Times the scene gives itself must still fit its run.

@@ -49,6 +49,7 @@
 #include "syncseg/tools/scene/ps_scene.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
 #include "syncseg/tools/scene/scene_keys.hpp"
+#include "syncseg/tools/observers/segregation.hpp"
 #include "syncseg/tools/scene/simulate_scene.hpp"
 
 namespace syncseg::tools {
@@ -75,7 +76,7 @@ const std::vector<double> kDefaultFrequencies = {20, 30, 50, 70, 100};
 const std::vector<double> kDefaultAmplitudes = {0.05, 0.1, 0.15, 0.2, 0.25, 0.3};
 
 std::shared_ptr<const TableSpec> phase_diagram_schema(const std::vector<std::string>& species) {
-  TableSpec root = *simulate_scene_schema(species, SceneFlavour::PhaseDiagram);
+  TableSpec root = *simulate_scene_schema(species, SceneFlavour::PhaseDiagram, {verdict_table()});
   TableSpec grid = table_spec(
       "grid", "the points (f, Gamma) simulated: every frequency with every amplitude",
       {
@@ -240,7 +241,7 @@ Results restore(const std::string& fingerprint, const std::string& payload, cons
 // invariant checks on the scene's grid and at the end; `advance` is told the simulated
 // time done since its last call (for the progress line); nothing when `stop` was raised
 // before the end (abandoned). Pure of I/O: safe on any thread.
-std::optional<RunResult> run_task(const SimulateScene& scene, const Task& task,
+std::optional<RunResult> run_task(const SimulateScene& scene, const edmd::SegregationOptions& verdict, const Task& task,
                                   const std::function<void(double)>& advance, const std::atomic<bool>& stop) {
   const auto t0 = Clock::now();
   edmd::SystemParams p = scene.system;
@@ -248,7 +249,7 @@ std::optional<RunResult> run_task(const SimulateScene& scene, const Task& task,
   p.drive.frequency = task.frequency;
   p.seed += task.run;
   edmd::Simulation sim(p);
-  edmd::SegregationObserver seg(p, scene.segregation->options);
+  edmd::SegregationObserver seg(p, verdict);
   sim.add_observer(&seg);
   RunResult r;
   r.frequency = task.frequency;
@@ -535,7 +536,9 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   flags.keys.apply(doc);
   apply_observe(doc, flags.observe, kOutputs);
   doc.check(*schema);
-  const SimulateScene scene = read_simulate_scene(doc, SceneFlavour::PhaseDiagram);
+  edmd::SegregationOptions verdict;  // [verdict]: the segregation observer each run has
+  const SimulateScene scene = read_simulate_scene(
+      doc, SceneFlavour::PhaseDiagram, [&](SimulateScene& s) { verdict = read_verdict(doc, s); });
   std::vector<std::string> names;  // in the scene's order: the prediction's first species is names[0]
   for (std::size_t s = 0; s < scene.species_count(); ++s) names.push_back(scene.species_name(s));
   const std::vector<double> frequencies = grid_values(doc, "grid.frequencies");
@@ -675,7 +678,7 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
     jobs.run(
         todo.size(),
         [&](std::size_t i, const JobContext& context) {
-          finished[i] = run_task(scene, todo[i], [&](double dt) {
+          finished[i] = run_task(scene, verdict, todo[i], [&](double dt) {
             const JobLock lock(context.shared);
             done += dt;
             progress.update(done);

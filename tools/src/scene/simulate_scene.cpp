@@ -32,18 +32,13 @@ double default_restitution(const std::string& species) { return species == "B" ?
 // The paper's ε_AB, the default of every pair of different species.
 constexpr double kDefaultCrossRestitution = 0.7;
 
-std::vector<KeySpec> figure_request_keys(std::int64_t width, std::int64_t height, const std::string& what) {
-  std::vector<KeySpec> keys = {boolean_key("figure", true, "draw " + what + " (PNG, through gnuplot)")};
-  for (auto& k : figure_keys(width, height)) keys.push_back(std::move(k));
-  return keys;
-}
-
 TableSpec output_table() {
   return table_spec("output", "where to write",
                     {string_key("dir", "", Range::any(), "output directory, created; \"\" for out/<name>")});
 }
 
-TableSpec make_schema(const std::vector<std::string>& species, SceneFlavour flavour) {
+TableSpec make_schema(const std::vector<std::string>& species, SceneFlavour flavour,
+                      const std::vector<TableSpec>& observer_tables) {
   const bool sweep = flavour == SceneFlavour::PhaseDiagram;
   const edmd::SystemParams paper = edmd::paper_bilayer();
   const std::string speed_unit = "bead diameters per time unit";
@@ -146,101 +141,22 @@ TableSpec make_schema(const std::vector<std::string>& species, SceneFlavour flav
        })
     run.keys.push_back(std::move(k));
 
-  TableSpec snapshots = table_spec(
-      "snapshots", "bead configurations (species, position, velocity, id) as extended XYZ, and the x-y projection",
-      {
-          number_list_key("times", {0, 15, 30, 50, 80, 90}, Range::at_least(0), "time units",
-                          "ascending snapshot times (the paper's Fig. 5: 0, 15, 30, 50, 80, 90), <= run.t_end"),
-          integer_key("columns", 0, Range::between(0, 100), "", "figure panels per row; 0: about sqrt(frames)"),
-      },
-      true);
-  for (auto& k : figure_request_keys(1500, 1000, "the x-y projections (A dark, B white), one panel per time"))
-    snapshots.keys.push_back(std::move(k));
-
-  const edmd::CollisionAngleOptions angles_default;
-  TableSpec angles = table_spec(
-      "collision_angles",
-      "histograms of the angle theta between the horizontal and the line of centres at bead-bead collisions, "
-      "per species pair, and the effective horizontal restitution eps_eff(theta) (the paper's Fig. 4)",
-      {
-          integer_key("bins", angles_default.bins, Range::between(2, 100000), "", "bins over theta in [0, pi/2]"),
-          number_key("start", angles_default.start, Range::at_least(0), "time units", "collisions before are ignored"),
-      },
-      true);
-  for (auto& k : figure_request_keys(1100, 750, "the distributions with an eps_eff(theta) inset"))
-    angles.keys.push_back(std::move(k));
-
-  TableSpec phases = table_spec(
-      "plate_phases", "histograms of the plate phase at bead-plate impacts, per species and plate",
-      {
-          integer_key("bins", 90, Range::between(2, 100000), "", "bins over the phase omega t in [0, 2 pi)"),
-          number_key("start", 0.0, Range::at_least(0), "time units", "impacts before are ignored"),
-      },
-      true);
-  for (auto& k : figure_request_keys(1000, 650, "a histogram per species (both plates)")) phases.keys.push_back(std::move(k));
-
-  const edmd::SegregationOptions seg;
-  std::vector<KeySpec> verdict_keys = {
-      number_key("tile", seg.tile, Range::at_least(1), "bead diameters", "tile side (<= box / 2)", true),
-      number_key("interval", seg.interval, Range::greater_than(0), "time units", "time between samples", true),
-      number_key("start", seg.start, Range::at_least(0), "time units", "first sample", true),
-      integer_key("relabellings", seg.relabellings, Range::between(19, 100000), "",
-                  "random relabellings M for the verdict (p >= 1/(M+1))"),
-      number_key("threshold", seg.threshold, Range::greater_than(0), "",
-                 "S / mean(S_relabelled) above which (and above every relabelling) the state is segregated", true),
-  };
-  std::vector<KeySpec> mobility_keys = {
-      integer_key("mobility_bins", seg.mobility_bins, Range::between(2, 1000), "", "bins of psi in [-1, 1]"),
-      number_key("early_from", seg.early_from, Range::at_least(0), "time units", "early window of the mobility", true),
-      number_key("early_to", seg.early_to, Range::at_least(0), "time units", "... to (> early_from)", true),
-      number_key("late_from", seg.late_from, Range::at_least(0), "time units", "late window: from here to the end", true),
-  };
-  const KeySpec relabel_seed = integer_key("seed", std::int64_t(seg.seed), Range::between(0, 9.007199254740992e15), "",
-                                           "seed of the relabellings");
-  TableSpec segregation = table_spec(
-      "segregation",
-      "the x-y order parameter psi on square tiles: S(t) against random relabellings, the characteristic length "
-      "L(t) and its power-law fit, the mobility against psi, and the segregated/mixed verdict (the paper's Fig. 6)",
-      verdict_keys, true);
-  for (auto& k : mobility_keys) segregation.keys.push_back(std::move(k));
-  segregation.keys.push_back(relabel_seed);
-  segregation.keys.push_back(
-      number_key("fit_from", 1.0, Range::at_least(0), "time units", "L(t) is fitted by a power law over t >= this"));
-  for (auto& k : figure_request_keys(1100, 750, "L(t) with error bars (and the mobility as a second PNG)"))
-    segregation.keys.push_back(std::move(k));
-  // The sweep's verdict is taken once, at each run's end: no sample times to choose.
-  std::vector<KeySpec> end_verdict_keys;
-  for (const auto& k : verdict_keys)
-    if (k.name != "interval" && k.name != "start") end_verdict_keys.push_back(k);
-  end_verdict_keys.push_back(relabel_seed);
-  TableSpec verdict = table_spec(
-      "verdict",
-      "the segregated/mixed verdict of each run, taken at its end: S, the occupancy-weighted mean square of psi = "
-      "(n_first - n_others)/(n_first + n_others) on square tiles (the first species against the others), against "
-      "random relabellings of the species (edmd::SegregationObserver)",
-      end_verdict_keys);
-
   TableSpec root;
   root.keys = {
       string_key("name", "", Range::any(), "scene name: default output dir out/<name>; \"\" for the file name"),
       string_key("description", "", Range::any(), "free text, copied to output headers"),
   };
   if (sweep) {
-    root.tables = {system, species_table, pairs, run, verdict,
-                   table_spec("observe", "what to draw: each table present is one output", {}), output_table()};
+    root.tables = {system, species_table, pairs, run};
+    for (const auto& t : observer_tables) root.tables.push_back(t);
+    root.tables.push_back(table_spec("observe", "what to draw: each table present is one output", {}));
+    root.tables.push_back(output_table());
     return root;
   }
   TableSpec observe = table_spec("observe", "what to record: each table present is one observer (none: no per-event cost)", {});
-  observe.tables = {snapshots, angles, phases, segregation};
+  observe.tables = observer_tables;
   root.tables = {system, drive, species_table, pairs, run, observe, output_table()};
   return root;
-}
-
-FigureRequestOptions read_figure_request(const SceneDocument& doc, const std::string& table) {
-  FigureRequestOptions f;
-  f.enabled = doc.boolean(table + ".figure");
-  f.figure = read_figure_options(doc, table);
-  return f;
 }
 
 // Keys that do not shape the run: a checkpoint is resumable whatever they say.
@@ -256,59 +172,8 @@ bool shapes_run(const std::string& key) {
   return true;
 }
 
-}  // namespace
-
-bool SimulateScene::any_figure() const noexcept {
-  return (snapshots && snapshots->figure.enabled) || (collision_angles && collision_angles->figure.enabled) ||
-         (plate_phases && plate_phases->figure.enabled) || (segregation && segregation->figure.enabled);
-}
-
-std::vector<std::string> scene_species(const std::filesystem::path& file) {
-  std::vector<std::string> names;
-  if (!file.empty()) {
-    try {
-      const toml::table root = toml::parse_file(file.string());
-      if (const auto* species = root["species"].as_table())
-        for (auto&& [key, node] : *species) names.emplace_back(key.str());
-    } catch (const toml::parse_error&) {
-      // Reported with its line by SceneDocument::from_file.
-    }
-  }
-  std::sort(names.begin(), names.end());
-  if (names.empty()) names = {"A", "B"};
-  return names;
-}
-
-std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::string>& species,
-                                                       SceneFlavour flavour) {
-  return std::make_shared<const TableSpec>(make_schema(species, flavour));
-}
-
-SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour) {
-  const bool sweep = flavour == SceneFlavour::PhaseDiagram;
-  SimulateScene scene;
-  scene.file = doc.file();
-  scene.name = ps_scene_name(doc, sweep ? "phase_diagram" : "simulate");
-  scene.description = doc.string("description");
-  const std::string dir = doc.string("output.dir");
-  scene.output_dir = dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(dir);
-
-  edmd::SystemParams& p = scene.system;
-  p = edmd::paper_bilayer();
-  p.geometry = edmd::Geometry::Bilayer;
-  p.box = doc.number("system.box");
-  p.room = doc.number("system.H");
-  p.gravity = doc.number("system.gravity");
-  p.tc = doc.number("system.tc");
-  p.roughness = doc.number("system.roughness");
-  p.seed = std::uint64_t(doc.integer("system.seed"));
-  p.initial_speed = doc.number("system.initial_speed");
-  if (!sweep) {
-    p.drive.amplitude = doc.number("drive.amplitude");
-    p.drive.frequency = doc.number("drive.frequency");
-  }
-
-  // Species, their plate restitution and their counts.
+// Species, their plate restitution and their counts.
+void read_species(const SceneDocument& doc, edmd::SystemParams& p) {
   const std::vector<std::string> names = doc.entries("species");
   const std::size_t n = names.size();
   core::RestitutionTable& table = p.restitution;
@@ -369,8 +234,18 @@ SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour
     p.counts[n - 1] = total - assigned;
   }
 
-  // Pair restitution: AB or BA, not both.
-  std::map<std::string, std::pair<std::size_t, std::size_t>> pair_keys;
+}
+
+using PairKeys = std::map<std::string, std::pair<std::size_t, std::size_t>>;  // [pairs] keys → species
+
+// Pair restitution (AB or BA, not both), then the system validated by edmd; returns the
+// [pairs] keys with their species.
+PairKeys read_pairs(const SceneDocument& doc, SimulateScene& scene) {
+  edmd::SystemParams& p = scene.system;
+  const std::vector<std::string>& names = p.restitution.species;
+  const std::size_t n = names.size();
+  core::RestitutionTable& table = p.restitution;
+  PairKeys pair_keys;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i; j < n; ++j)
       for (const std::string& key : {names[i] + names[j], names[j] + names[i]}) {
@@ -418,7 +293,11 @@ SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour
                                       "may overlap (README, known limits); the invariant checks will say so",
                                       doc.origin("system.tc"), format_number(p.tc), format_number(safe_tc)));
 
-  // The run.
+  return pair_keys;
+}
+
+// The run: its length, seeds, checkpoints and invariant checks.
+void read_run(const SceneDocument& doc, bool sweep, SimulateScene& scene) {
   scene.t_end = doc.number("run.t_end");
   scene.runs = int(doc.integer("run.runs"));
   const double ci = sweep ? 0.0 : doc.number("run.checkpoint_interval");
@@ -458,103 +337,14 @@ SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour
                                     "written to keep");
   scene.invariant_tolerance = doc.number("run.invariant_tolerance");
 
-  // Observers.
-  if (doc.has("observe.snapshots")) {
-    SnapshotRequest s;
-    s.times = doc.numbers("observe.snapshots.times");
-    s.columns = doc.integer("observe.snapshots.columns");
-    s.figure = read_figure_request(doc, "observe.snapshots");
-    if (s.times.empty()) doc.fail("observe.snapshots.times", "key 'observe.snapshots.times' is empty: give at least one time");
-    if (!std::is_sorted(s.times.begin(), s.times.end()))
-      doc.fail("observe.snapshots.times", "key 'observe.snapshots.times' is out of range: allowed ascending times");
-    if (s.times.back() > scene.t_end) {
-      // A scene's own times must fit its run; a shorter run asked for by a flag, or default
-      // times (e.g. from --observe snapshots), drop those it does not reach (with a note).
-      const bool default_times = !doc.has("observe.snapshots.times");  // not in the file, no flag
-      const std::string t_end_origin = default_times ? "the default observe.snapshots.times with run.t_end"
-                                                     : doc.origin("run.t_end");
-      if (!default_times && t_end_origin.rfind("--", 0) != 0)
-        doc.fail("observe.snapshots.times",
-                 fmt::format("key 'observe.snapshots.times' = {} is out of range: allowed times <= run.t_end = {}",
-                             format_number(s.times.back()), format_number(scene.t_end)));
-      std::vector<std::string> dropped;
-      for (const double t : s.times)
-        if (t > scene.t_end) dropped.push_back(format_number(t));
-      std::erase_if(s.times, [&](double t) { return t > scene.t_end; });
-      scene.notes.push_back(fmt::format("note: {} = {}: snapshots at t = {} dropped{}", t_end_origin,
-                                        format_number(scene.t_end), join(dropped),
-                                        s.times.empty() ? " (no snapshot left: [observe.snapshots] is off)" : ""));
-    }
-    if (!s.times.empty()) scene.snapshots = s;
-  }
-  if (doc.has("observe.collision_angles")) {
-    HistogramRequest h;
-    h.bins = int(doc.integer("observe.collision_angles.bins"));
-    h.start = doc.number("observe.collision_angles.start");
-    h.figure = read_figure_request(doc, "observe.collision_angles");
-    edmd::CollisionAngleOptions o{h.bins, h.start};
-    doc.validate_with([&] { o.validate(); });
-    scene.collision_angles = h;
-  }
-  if (doc.has("observe.plate_phases")) {
-    HistogramRequest h;
-    h.bins = int(doc.integer("observe.plate_phases.bins"));
-    h.start = doc.number("observe.plate_phases.start");
-    h.figure = read_figure_request(doc, "observe.plate_phases");
-    scene.plate_phases = h;
-  }
-  const std::string seg_table = sweep ? "verdict" : "observe.segregation";
-  if (sweep || doc.has(seg_table)) {
-    SegregationRequest r;
-    edmd::SegregationOptions& o = r.options;
-    const auto key = [&](const char* leaf) { return seg_table + "." + leaf; };
-    o.tile = doc.number(key("tile"));
-    // The sweep samples once, at t_end (the verdict's time); simulate on its grid of times.
-    o.interval = sweep ? scene.t_end : doc.number(key("interval"));
-    o.start = sweep ? scene.t_end : doc.number(key("start"));
-    o.end = scene.t_end;
-    o.relabellings = int(doc.integer(key("relabellings")));
-    o.threshold = doc.number(key("threshold"));
-    o.seed = std::uint64_t(doc.integer(key("seed")));
-    if (sweep) {
-      // No mobility windows: only the verdict is asked for. (late_from beyond any run.)
-      o.early_from = 0.0;
-      o.early_to = std::numeric_limits<double>::min();
-      o.late_from = std::numeric_limits<double>::max();
-      r.figure.enabled = false;
-    } else {
-      o.mobility_bins = int(doc.integer(key("mobility_bins")));
-      o.early_from = doc.number(key("early_from"));
-      o.early_to = doc.number(key("early_to"));
-      o.late_from = doc.number(key("late_from"));
-      r.fit_from = doc.number(key("fit_from"));
-      r.figure = read_figure_request(doc, seg_table);
-    }
-    std::map<std::string, std::string> seg_keys;
-    for (const char* leaf : {"tile", "interval", "start", "relabellings", "threshold", "early_from", "early_to",
-                             "late_from", "mobility_bins"})
-      seg_keys[std::string("observe.segregation.") + leaf] = key(leaf);
-    doc.validate_with([&] { o.validate(p.box); }, seg_keys);
-    if (n < 2) doc.fail(sweep ? "species" : seg_table, fmt::format("[{}] needs at least two species", seg_table));
-    // A species without beads makes every verdict "mixed" (and, in a sweep, every
-    // prediction that counts it meaningless).
-    std::size_t with_any = 0;
-    for (std::size_t s = 0; s < n; ++s) with_any += p.counts[s] > 0 ? 1 : 0;
-    for (std::size_t s = 0; s < n; ++s)
-      if (p.counts[s] == 0 && (sweep || with_any < 2)) {
-        const std::string where = doc.has("species." + names[s] + ".beads") ? "species." + names[s] + ".beads"
-                                                                              : "system.beads";
-        doc.fail(where, fmt::format("species {} has no beads ({} = {}): [{}] needs beads of {}", names[s], where,
-                                    where == "system.beads" ? std::to_string(p.total()) : "0", seg_table,
-                                    sweep ? "every species" : "at least two species"));
-      }
-    if (o.start > scene.t_end)
-      doc.fail(key("start"), fmt::format("key '{}' = {} is out of range: allowed <= run.t_end = {}", key("start"),
-                                         format_number(o.start), format_number(scene.t_end)));
-    scene.segregation = r;
-  }
+}
 
-  // Output headers: every key as resolved, and what follows from them.
+// Output headers: every key as resolved, and what follows from them; the fingerprint.
+void describe(const SceneDocument& doc, bool sweep, const PairKeys& pair_keys, SimulateScene& scene) {
+  const edmd::SystemParams& p = scene.system;
+  const std::vector<std::string>& names = p.restitution.species;
+  const std::size_t n = names.size();
+  const core::RestitutionTable& table = p.restitution;
   const std::int64_t total = p.total();
   for (auto& m : doc.effective_values()) {
     const std::string& k = m.key;
@@ -564,8 +354,8 @@ SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour
     else if (k == "run.checkpoint_interval") m.value = format_number(scene.checkpoint_interval);
     else if (k == "run.checkpoint") m.value = scene.checkpoint.string();
     else if (k == "run.invariant_checks") m.value = format_number(scene.invariant_interval);
-    else if (k == "observe.snapshots.times")
-      m.value = scene.snapshots ? format_value(scene.snapshots->times) : "[]";
+    else if (const auto it = scene.resolved.find(k); it != scene.resolved.end())
+      m.value = it->second;
     else if (k.rfind("species.", 0) == 0) {
       const std::string rest = k.substr(8);
       const std::string sp = rest.substr(0, rest.rfind('.')), leaf = rest.substr(rest.rfind('.') + 1);
@@ -596,6 +386,77 @@ SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour
 
   for (const auto& m : scene.metadata)
     if (shapes_run(m.key)) scene.fingerprint += m.key + " = " + m.value + "\n";
+}
+
+}  // namespace
+
+std::vector<KeySpec> figure_request_keys(std::int64_t width, std::int64_t height, const std::string& what) {
+  std::vector<KeySpec> keys = {boolean_key("figure", true, "draw " + what + " (PNG, through gnuplot)")};
+  for (auto& k : figure_keys(width, height)) keys.push_back(std::move(k));
+  return keys;
+}
+
+FigureRequestOptions read_figure_request(const SceneDocument& doc, const std::string& table) {
+  FigureRequestOptions f;
+  f.enabled = doc.boolean(table + ".figure");
+  f.figure = read_figure_options(doc, table);
+  return f;
+}
+
+std::vector<std::string> scene_species(const std::filesystem::path& file) {
+  std::vector<std::string> names;
+  if (!file.empty()) {
+    try {
+      const toml::table root = toml::parse_file(file.string());
+      if (const auto* species = root["species"].as_table())
+        for (auto&& [key, node] : *species) names.emplace_back(key.str());
+    } catch (const toml::parse_error&) {
+      // Reported with its line by SceneDocument::from_file.
+    }
+  }
+  std::sort(names.begin(), names.end());
+  if (names.empty()) names = {"A", "B"};
+  return names;
+}
+
+std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::string>& species, SceneFlavour flavour,
+                                                       const std::vector<TableSpec>& observer_tables) {
+  return std::make_shared<const TableSpec>(make_schema(species, flavour, observer_tables));
+}
+
+SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour,
+                                  const std::function<void(SimulateScene&)>& read_observers) {
+  const bool sweep = flavour == SceneFlavour::PhaseDiagram;
+  SimulateScene scene;
+  scene.file = doc.file();
+  scene.name = ps_scene_name(doc, sweep ? "phase_diagram" : "simulate");
+  scene.description = doc.string("description");
+  const std::string dir = doc.string("output.dir");
+  scene.output_dir = dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(dir);
+
+  edmd::SystemParams& p = scene.system;
+  p = edmd::paper_bilayer();
+  p.geometry = edmd::Geometry::Bilayer;
+  p.box = doc.number("system.box");
+  p.room = doc.number("system.H");
+  p.gravity = doc.number("system.gravity");
+  p.tc = doc.number("system.tc");
+  p.roughness = doc.number("system.roughness");
+  p.seed = std::uint64_t(doc.integer("system.seed"));
+  p.initial_speed = doc.number("system.initial_speed");
+  if (!sweep) {
+    p.drive.amplitude = doc.number("drive.amplitude");
+    p.drive.frequency = doc.number("drive.frequency");
+  }
+
+  read_species(doc, p);
+  const PairKeys pair_keys = read_pairs(doc, scene);
+  read_run(doc, sweep, scene);
+
+  // Observers: their own tables, by their bindings.
+  read_observers(scene);
+
+  describe(doc, sweep, pair_keys, scene);
   return scene;
 }
 

@@ -23,9 +23,11 @@
 #include "syncseg/tools/cli/progress.hpp"
 #include "syncseg/tools/cli/text.hpp"
 #include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/commands/simulate/outputs.hpp"
 #include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/io/run_info.hpp"
 #include "syncseg/tools/io/xyz.hpp"
+#include "syncseg/tools/observers/observers.hpp"
 #include "syncseg/tools/run/checkpoint.hpp"
 #include "syncseg/tools/run/simulate_run.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
@@ -37,8 +39,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kObservers = {"snapshots", "collision_angles", "plate_phases", "segregation"};
-
 struct SimulateFlags {
   std::string scene;
   bool resume = false, no_figures = false, quiet = false, scene_keys = false;
@@ -48,26 +48,8 @@ struct SimulateFlags {
 
 // ---- checkpoints -----------------------------------------------------------------------
 
-std::string observer_blob(const edmd::Observer* o) {
-  if (!o) return {};
-  std::ostringstream out(std::ios::binary);
-  o->save(out);
-  if (!out) throw RunError("checkpoint: an observer could not be saved");
-  return out.str();
-}
-
-void load_observer(edmd::Observer* o, const std::string& blob, const char* what) {
-  if (!o) return;
-  std::istringstream in(blob, std::ios::binary);
-  try {
-    o->load(in);
-  } catch (const std::exception& e) {
-    throw InputError(fmt::format("checkpoint: the {} data do not load: {}", what, e.what()));
-  }
-}
-
-std::string checkpoint_payload(const SimulateScene& scene, const SimulateState& state, const edmd::Simulation* sim,
-                               double wall_seconds) {
+std::string checkpoint_payload(const SimulateScene& scene, const SceneObservers& observers, const SimulateState& state,
+                               const edmd::Simulation* sim, double wall_seconds) {
   BinaryWriter w;
   w.put_string(scene.fingerprint);
   w.put(std::uint32_t(scene.runs));
@@ -85,11 +67,7 @@ std::string checkpoint_payload(const SimulateScene& scene, const SimulateState& 
     w.put(r.counters);
     w.put_beads(r.final_state);
   }
-  w.put_string(observer_blob(state.snapshots.get()));
-  w.put_string(observer_blob(state.angles.get()));
-  w.put_string(observer_blob(state.phases.get()));
-  w.put(std::uint64_t(state.segregation.size()));
-  for (const auto& s : state.segregation) w.put_string(observer_blob(s.get()));
+  observers.save(w);
   std::string simulation;
   if (sim) {
     std::ostringstream out(std::ios::binary);
@@ -101,8 +79,8 @@ std::string checkpoint_payload(const SimulateScene& scene, const SimulateState& 
 }
 
 // Restores `state` from a checkpoint payload; returns the current run's Simulation blob.
-std::string restore(const SimulateScene& scene, SimulateState& state, const std::string& payload,
-                    const fs::path& path) {
+std::string restore(const SimulateScene& scene, SceneObservers& observers, SimulateState& state,
+                    const std::string& payload, const fs::path& path) {
   BinaryReader r(payload);
   try {
     const std::string fingerprint = r.get_string();
@@ -128,18 +106,8 @@ std::string restore(const SimulateScene& scene, SimulateState& state, const std:
       rec.counters = r.get<edmd::Counters>();
       rec.final_state = r.get_beads();
     }
-    state.make_observers(scene);
-    load_observer(state.snapshots.get(), r.get_string(), "snapshot");
-    load_observer(state.angles.get(), r.get_string(), "collision-angle");
-    load_observer(state.phases.get(), r.get_string(), "plate-phase");
-    const auto seg = r.get<std::uint64_t>();
-    // One per run begun: the current run's too, unless the checkpoint falls between runs.
-    if (scene.segregation && (seg < state.run || seg > std::uint64_t(state.run) + 1))
-      throw std::runtime_error("corrupt segregation data");
-    for (std::uint64_t k = 0; k < seg; ++k) {
-      const std::string blob = r.get_string();
-      load_observer(state.segregation_of(scene, std::uint32_t(k)), blob, "segregation");
-    }
+    observers.start(scene, state.run);
+    observers.load(scene, r, state.run);
     std::string simulation = r.get_string();
     if (!r.done()) throw std::runtime_error("trailing data");
     return simulation;
@@ -179,8 +147,8 @@ void check_invariants(const SimulateScene& scene, SimulateState& state, const ed
 // A tick of the progress line: about 200 per run, on a fixed grid of simulated time.
 double progress_tick(const SimulateScene& scene) { return scene.t_end / 200.0; }
 
-RunTotals run_all(const SimulateScene& scene, SimulateState& state, std::optional<std::string> simulation_blob,
-                  bool quiet) {
+RunTotals run_all(const SimulateScene& scene, SceneObservers& observers, SimulateState& state,
+                  std::optional<std::string> simulation_blob, bool quiet) {
   RunTotals totals;
   totals.resumed = simulation_blob.has_value();
   const auto t0 = Clock::now();
@@ -196,10 +164,7 @@ RunTotals run_all(const SimulateScene& scene, SimulateState& state, std::optiona
     edmd::SystemParams params = scene.system;
     params.seed += state.run;
     edmd::Simulation sim(params);
-    if (state.run == 0 && state.snapshots) sim.add_observer(state.snapshots.get());
-    if (state.angles) sim.add_observer(state.angles.get());
-    if (state.phases) sim.add_observer(state.phases.get());
-    if (auto* seg = state.segregation_of(scene, state.run)) sim.add_observer(seg);
+    observers.attach(scene, sim, state.run);
     if (simulation_blob && !simulation_blob->empty()) {
       std::istringstream in(*simulation_blob, std::ios::binary);
       try {
@@ -240,7 +205,7 @@ RunTotals run_all(const SimulateScene& scene, SimulateState& state, std::optiona
           sim.synchronise();
           if (scene.write_checkpoints) {
             write_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate,
-                                  checkpoint_payload(scene, state, &sim, state.wall_before + elapsed()));
+                                  checkpoint_payload(scene, observers, state, &sim, state.wall_before + elapsed()));
             ++totals.checkpoints_written;
           }
         }
@@ -268,7 +233,7 @@ RunTotals run_all(const SimulateScene& scene, SimulateState& state, std::optiona
     if (state.run + 1 < std::uint32_t(scene.runs) && scene.write_checkpoints) {
       ++state.run;
       write_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate,
-                            checkpoint_payload(scene, state, nullptr, state.wall_before + elapsed()));
+                            checkpoint_payload(scene, observers, state, nullptr, state.wall_before + elapsed()));
       ++totals.checkpoints_written;
       --state.run;
     }
@@ -289,7 +254,8 @@ std::string count(std::int64_t n) {
   return out;
 }
 
-void print_summary(const SimulateScene& scene, const SimulateState& state, const RunTotals& totals) {
+void print_summary(const SimulateScene& scene, const SceneObservers& observers, const SimulateState& state,
+                   const RunTotals& totals) {
   const auto& p = scene.system;
   std::vector<std::string> species;
   for (std::size_t s = 0; s < scene.species_count(); ++s)
@@ -329,14 +295,14 @@ void print_summary(const SimulateScene& scene, const SimulateState& state, const
   fmt::print("  checkpoints: {} written this process{}\n", totals.checkpoints_written,
              scene.write_checkpoints ? fmt::format(" every {} time units", format_number(scene.checkpoint_interval))
                                      : " (run.checkpoints = false)");
-  for (const auto& line : observer_summary(scene, state)) fmt::print("  {}\n", line);
+  for (const auto& line : observers.summary(scene)) fmt::print("  {}\n", line);
 }
 
 // ---- the subcommand --------------------------------------------------------------------
 
 void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
   const std::vector<std::string> species = scene_species(flags.scene);
-  const auto schema = simulate_scene_schema(species);
+  const auto schema = simulate_schema(species);
   if (flags.scene_keys) {
     std::cout << format_schema(*schema);
     return;
@@ -344,15 +310,17 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
   SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
   doc.check(*schema);  // the file's own problems first, with its line numbers
   flags.keys.apply(doc);
-  apply_observe(doc, flags.observe, kObservers);
+  apply_observe(doc, flags.observe, observer_names());
   doc.check(*schema);  // then the flags' values
-  const SimulateScene scene = read_simulate_scene(doc);
+  SimulateSetup setup = read_simulate(doc);
+  const SimulateScene& scene = setup.scene;
+  SceneObservers& observers = setup.observers;
   for (const auto& note : scene.notes) std::cerr << note << "\n";
 
   std::optional<fs::path> gnuplot;
-  if (scene.any_figure() && !flags.no_figures) {
-    for (const char* table : {"observe.snapshots", "observe.collision_angles", "observe.plate_phases", "observe.segregation"})
-      if (doc.has(table) && doc.boolean(std::string(table) + ".figure")) {
+  if (observers.any_figure() && !flags.no_figures) {
+    for (const auto* binding : observer_bindings())
+      if (const std::string table = binding->table_path(); doc.has(table) && doc.boolean(table + ".figure")) {
         gnuplot = require_gnuplot(doc, table);
         break;
       }
@@ -362,27 +330,27 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
   std::optional<std::string> simulation_blob;
   if (flags.resume) {
     simulation_blob =
-        restore(scene, state, read_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate), scene.checkpoint);
+        restore(scene, observers, state, read_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate), scene.checkpoint);
   } else {
-    state.make_observers(scene);
+    observers.start(scene, state.run);
     if (scene.write_checkpoints)
       note_checkpoint_replaced(scene.checkpoint, CheckpointKind::Simulate, "use --resume to continue it");
   }
 
-  const RunTotals totals = run_all(scene, state, std::move(simulation_blob), flags.quiet);
+  const RunTotals totals = run_all(scene, observers, state, std::move(simulation_blob), flags.quiet);
 
   Metadata metadata = run_metadata(invocation, scene.file.string());
   for (const auto& m : scene.metadata) metadata.push_back(m);
   OutputBatch batch(scene.output_dir);
   batch.track_as("simulate " + scene.name);
-  write_simulate_outputs(scene, state, metadata, batch, flags.no_figures ? std::nullopt : gnuplot);
+  write_simulate_outputs(scene, state, observers, metadata, batch, flags.no_figures ? std::nullopt : gnuplot);
   const auto written = batch.commit();
 
   std::error_code ec;
   const bool keep = scene.keep_checkpoint;
   if (!keep) fs::remove(scene.checkpoint, ec);
   remove_checkpoint_temporaries(scene.checkpoint);
-  print_summary(scene, state, totals);
+  print_summary(scene, observers, state, totals);
   print_written(written, batch);
   if (keep && fs::exists(scene.checkpoint, ec)) fmt::print("kept {}\n", scene.checkpoint.string());
 }
@@ -406,7 +374,7 @@ void register_simulate(CLI::App& app, const Invocation& invocation) {
   keys.value<std::int64_t>(*sub, "--beads", "system.beads", "total beads (shared by fraction)");
   keys.value<double>(*sub, "--gamma", "drive.amplitude", "plate amplitude Gamma");
   sub->add_option("--observe", flags->observe,
-                  "add observers: snapshots, collision_angles, plate_phases, segregation (comma-separated)")
+                  fmt::format("add observers: {} (comma-separated)", join(observer_names())))
       ->delimiter(',');
   sub->add_flag("--no-figures", flags->no_figures, "skip every PNG (and the need for gnuplot)");
   keys.value<std::string>(*sub, "--out", "output.dir", "output directory (default out/<scene name>)");

@@ -1,8 +1,8 @@
 #pragma once
 // The scene of `syncseg simulate`: the many-bead bilayer of the paper (edmd::Simulation),
-// its run (end time, independent seeds, checkpoints, invariant checks) and the observers
-// it asks for (snapshots, collision angles, plate phases, segregation). Defaults are the
-// paper's: 3136 beads, half A (ε 0.5) and half B (ε 0.8), L = 60, H = 0.5, Γ = 0.1,
+// its run (end time, independent seeds, checkpoints, invariant checks) and the [observe]
+// table, whose sub-tables the observers' bindings (observers/) declare and read. Defaults
+// are the paper's: 3136 beads, half A (ε 0.5) and half B (ε 0.8), L = 60, H = 0.5, Γ = 0.1,
 // f = 50, g = 980, ε_AA 0.5, ε_BB 0.8, ε_AB 0.7. `syncseg simulate --scene-keys` prints
 // the schema; data/scenes/fig4.toml, fig5.toml, fig6_*.toml are examples.
 //
@@ -11,17 +11,17 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "syncseg/edmd/observers/collision_angles.hpp"
-#include "syncseg/edmd/observers/segregation.hpp"
 #include "syncseg/edmd/params.hpp"
 #include "syncseg/tools/io/metadata.hpp"
 #include "syncseg/tools/scene/ps_scene.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
+#include "syncseg/tools/scene/schema.hpp"
 
 namespace syncseg::tools {
 
@@ -34,23 +34,10 @@ struct FigureRequestOptions {
   FigureOptions figure;
 };
 
-struct SnapshotRequest {
-  std::vector<double> times;
-  FigureRequestOptions figure;
-  std::int64_t columns = 0;  ///< panels per row of the figure (0: about sqrt(frames))
-};
-
-struct HistogramRequest {
-  int bins = 45;
-  double start = 0.0;
-  FigureRequestOptions figure;
-};
-
-struct SegregationRequest {
-  edmd::SegregationOptions options;
-  double fit_from = 1.0;  ///< L(t) is fitted over samples with t >= fit_from
-  FigureRequestOptions figure;
-};
+/// An observer table's figure keys: `figure` (draw `what`) and the looks of figure_keys.
+std::vector<KeySpec> figure_request_keys(std::int64_t width, std::int64_t height, const std::string& what);
+/// Those keys of `table`, as read.
+FigureRequestOptions read_figure_request(const SceneDocument& doc, const std::string& table);
 
 struct SimulateScene {
   std::string name, description;
@@ -67,10 +54,9 @@ struct SimulateScene {
   double invariant_interval = 9.0;    ///< resolved (0 in the scene: t_end / 10)
   double invariant_tolerance = 1e-9;
 
-  std::optional<SnapshotRequest> snapshots;
-  std::optional<HistogramRequest> collision_angles;
-  std::optional<HistogramRequest> plate_phases;
-  std::optional<SegregationRequest> segregation;
+  /// Keys whose value an observer's reader resolved ("observe.snapshots.times" without the
+  /// times beyond run.t_end): the output headers and the fingerprint show these values.
+  std::map<std::string, std::string> resolved;
 
   /// Every key with its effective (resolved) value and unit, for output headers.
   Metadata metadata;
@@ -80,7 +66,6 @@ struct SimulateScene {
   /// Notes for stderr about what the reader resolved (e.g. snapshots beyond a --t-end).
   std::vector<std::string> notes;
 
-  bool any_figure() const noexcept;
   std::size_t species_count() const noexcept { return system.restitution.size(); }
   const std::string& species_name(std::size_t s) const { return system.restitution.species[s]; }
 };
@@ -96,15 +81,19 @@ std::vector<std::string> scene_species(const std::filesystem::path& file);
 /// the sweep's own outputs, and t_end 20 by default.
 enum class SceneFlavour { Simulate, PhaseDiagram };
 
-/// The declared keys of a scene whose species are `species`.
-std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::string>& species,
-                                                       SceneFlavour flavour = SceneFlavour::Simulate);
+/// The declared keys of a scene whose species are `species`. `observer_tables` are the
+/// observers' own (observers/: one binding each): Simulate, the [observe.<name>] tables;
+/// PhaseDiagram, the tables that stand for the segregation observer ([verdict]), after [run].
+std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::string>& species, SceneFlavour flavour,
+                                                       const std::vector<TableSpec>& observer_tables);
 
-/// Read a checked document (doc.check(*simulate_scene_schema(...)) first). Physics and
-/// observer options are validated by edmd's validate(); errors are InputError at the key.
+/// Read a checked document (doc.check(*simulate_scene_schema(...)) first). Physics is
+/// validated by edmd's validate(); errors are InputError at the key. `read_observers` reads
+/// the observers' tables (each binding's, in observers/) once the scene's own keys are read,
+/// before the output headers (scene.metadata, which show what it put in scene.resolved).
 /// PhaseDiagram: the drive is left at the paper's (the caller sets it per point and
-/// validates), `segregation` is always set (from [verdict]), and no derived drive values
-/// are added to the metadata.
-SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour = SceneFlavour::Simulate);
+/// validates), and no derived drive values are added to the metadata.
+SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour,
+                                  const std::function<void(SimulateScene&)>& read_observers);
 
 }  // namespace syncseg::tools
