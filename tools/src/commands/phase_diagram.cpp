@@ -524,25 +524,29 @@ std::vector<double> grid_values(const SceneDocument& doc, const char* key) {
   return v;
 }
 
-void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
-  const std::vector<std::string> species = scene_species(flags.scene);
-  const auto schema = phase_diagram_schema(species);
-  if (flags.scene_keys) {
-    std::cout << format_schema(*schema);
-    return;
-  }
-  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
-  doc.check(*schema);
-  flags.keys.apply(doc);
-  apply_observe(doc, flags.observe, kOutputs);
-  doc.check(*schema);
-  edmd::SegregationOptions verdict;  // [verdict]: the segregation observer each run has
-  const SimulateScene scene = read_simulate_scene(
-      doc, SceneFlavour::PhaseDiagram, [&](SimulateScene& s) { verdict = read_verdict(doc, s); });
-  std::vector<std::string> names;  // in the scene's order: the prediction's first species is names[0]
+// A phase-diagram scene, read and checked: the bilayer, the grid, the prediction's inputs.
+struct Sweep {
+  SimulateScene scene;
+  edmd::SegregationOptions verdict;  ///< [verdict]: the segregation observer each run has
+  std::vector<std::string> names;    ///< in the scene's order: the prediction's first species is names[0]
+  std::vector<double> frequencies, amplitudes;  ///< the grid, sorted
+  ThreadJobsOptions jobs;
+  ps::OrbitParams base;  ///< the prediction's physics (restitution and frequency set per species and point)
+  std::vector<ps::SpeciesSpec> spec;
+  ps::WindowOptions window;
+  std::optional<fs::path> gnuplot;  ///< set when the figure is drawn
+  std::vector<double> map_axis;     ///< the grid's frequencies and, for the figure's shading, more
+};
+
+Sweep read_sweep(const SceneDocument& doc, const PhaseFlags& flags) {
+  Sweep sweep;
+  SimulateScene& scene = sweep.scene;
+  scene = read_simulate_scene(doc, SceneFlavour::PhaseDiagram,
+                              [&](SimulateScene& s) { sweep.verdict = read_verdict(doc, s); });
+  std::vector<std::string>& names = sweep.names;
   for (std::size_t s = 0; s < scene.species_count(); ++s) names.push_back(scene.species_name(s));
-  const std::vector<double> frequencies = grid_values(doc, "grid.frequencies");
-  const std::vector<double> amplitudes = grid_values(doc, "grid.amplitudes");
+  const std::vector<double>& frequencies = sweep.frequencies = grid_values(doc, "grid.frequencies");
+  const std::vector<double>& amplitudes = sweep.amplitudes = grid_values(doc, "grid.amplitudes");
   // Every point must make a valid bilayer; an error names the list element as written.
   const std::vector<double> given_f = doc.numbers("grid.frequencies"), given_a = doc.numbers("grid.amplitudes");
   for (std::size_t i = 0; i < given_f.size(); ++i)
@@ -553,8 +557,8 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
       doc.validate_with([&] { p.validate(); }, {{"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
                                                 {"drive.amplitude", fmt::format("grid.amplitudes[{}]", j)}});
     }
-  const ThreadJobsOptions job_options{.threads = flags.jobs};
-  job_options.validate();
+  sweep.jobs = ThreadJobsOptions{.threads = flags.jobs};
+  sweep.jobs.validate();
   const double sweep_runs = double(frequencies.size()) * double(amplitudes.size()) * double(scene.runs);
   if (sweep_runs > kMaxSweepRuns)
     doc.fail("run.runs", fmt::format("{} frequencies x {} amplitudes x {} runs = {:.3g} runs: allowed at most {:.3g} "
@@ -563,11 +567,11 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
 
   // The prediction: the windows of every species at the grid's frequencies (and, for the
   // figure's shading, at log-spaced ones across them).
-  ps::OrbitParams base;
+  ps::OrbitParams& base = sweep.base;
   base.room = scene.system.room;
   base.gravity = scene.system.gravity;
   base.frequency = frequencies.front();
-  std::vector<ps::SpeciesSpec> spec;
+  std::vector<ps::SpeciesSpec>& spec = sweep.spec;
   for (std::size_t s = 0; s < scene.species_count(); ++s)
     spec.push_back({scene.species_name(s), scene.system.restitution.plate[s]});
   // The prediction's parameters at every grid frequency (the analytic solver has its own
@@ -581,7 +585,7 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
                                                 {"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
                                                 {"restitution", "species." + s.name + ".restitution"}});
     }
-  const ps::WindowOptions window_options = read_window_options(doc);
+  const ps::WindowOptions& window_options = sweep.window = read_window_options(doc);
   // The windows are searched in [gamma_low, gamma_high] only: a grid amplitude outside would
   // be classified against clipped windows. Γ = 0 (no drive, no PS) is exact.
   for (std::size_t j = 0; j < given_a.size(); ++j) {
@@ -594,9 +598,8 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
                                         format_number(window_options.gamma_high)));
   }
   const bool figure = doc.has("observe.figure") && !flags.no_figures;
-  std::optional<fs::path> gnuplot;
-  if (figure) gnuplot = require_gnuplot(doc, "observe.figure");
-  std::vector<double> map_axis = frequencies;
+  if (figure) sweep.gnuplot = require_gnuplot(doc, "observe.figure");
+  std::vector<double>& map_axis = sweep.map_axis = frequencies;
   if (figure) {
     const auto n = doc.integer("observe.figure.frequencies");
     const double lo = frequencies.front() / 1.25, hi = frequencies.back() * 1.25;
@@ -627,16 +630,26 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
                             fmt::format("0 (automatic) or >= the largest grid amplitude, {}",
                                         format_number(amplitudes.back())));
   }
-  for (const auto& note : scene.notes) std::cerr << note << "\n";  // every check has passed
 
-  // First (about a second): a bad window search fails before the runs, not after them.
-  const auto tp = Clock::now();
-  const ps::WindowMap map = ps::window_map(base, spec, ps::MapAxis::Frequency, map_axis, window_options);
-  const double predict_seconds = std::chrono::duration<double>(Clock::now() - tp).count();
+  return sweep;
+}
 
-  // The runs: those the checkpoint holds (with --resume), then the rest.
+// What running a sweep's runs did, for the summary.
+struct SweepRuns {
+  std::vector<Task> todo;  ///< the runs simulated by this process
+  std::size_t reused = 0;  ///< the grid's runs that came from the checkpoint
+  double wall = 0.0;
+  std::size_t threads = 1;
+  std::int64_t checkpoints_written = 0;
+};
+
+// The runs the checkpoint holds (with --resume), then the rest, on the job layer; every
+// finished run is added to `results` and, at most every kCheckpointSeconds and at the end,
+// to the checkpoint.
+SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& results) {
+  const SimulateScene& scene = sweep.scene;
+  SweepRuns out;
   const std::string fingerprint = run_fingerprint(scene);
-  Results results;  // every finished run, this grid's and (from the checkpoint) others'
   if (flags.resume) {
     results =
         restore(fingerprint, read_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram), scene.checkpoint);
@@ -644,10 +657,10 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
     if (scene.write_checkpoints)
       note_checkpoint_replaced(scene.checkpoint, CheckpointKind::PhaseDiagram, "use --resume to reuse its runs");
   }
-  std::vector<Task> todo;
-  std::size_t reused = 0;
-  for (const double f : frequencies)
-    for (const double a : amplitudes)
+  std::vector<Task>& todo = out.todo;
+  std::size_t& reused = out.reused;
+  for (const double f : sweep.frequencies)
+    for (const double a : sweep.amplitudes)
       for (int k = 0; k < scene.runs; ++k) {
         const Task t{f, a, std::uint32_t(k)};
         if (results.count(t.key())) ++reused;
@@ -660,7 +673,7 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   Progress progress(fmt::format("phase-diagram {}", scene.name), double(todo.size()) * scene.t_end,
                     "simulated time units", ProgressOptions{.quiet = flags.quiet});
   double done = 0.0;  // simulated time, under the jobs' lock like results and the checkpoint
-  std::int64_t checkpoints_written = 0;
+  std::int64_t& checkpoints_written = out.checkpoints_written;
   // The checkpoint holds every finished run and is rewritten whole: at most every
   // kCheckpointSeconds (a kill loses at most the runs of that long), and at the end.
   Clock::time_point last_write{};
@@ -672,13 +685,13 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
     unwritten = false;
   };
   std::vector<std::optional<RunResult>> finished(todo.size());
-  ThreadJobs jobs(job_options);
+  ThreadJobs jobs(sweep.jobs);
   std::exception_ptr failure;
   try {
     jobs.run(
         todo.size(),
         [&](std::size_t i, const JobContext& context) {
-          finished[i] = run_task(scene, verdict, todo[i], [&](double dt) {
+          finished[i] = run_task(scene, sweep.verdict, todo[i], [&](double dt) {
             const JobLock lock(context.shared);
             done += dt;
             progress.update(done);
@@ -703,11 +716,16 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
     }
   }
   if (failure) std::rethrow_exception(failure);
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.threads = jobs.parallelism();
+  return out;
+}
 
-  const std::vector<Point> points = make_points(frequencies, amplitudes, scene.runs, results, map, scene.system.gravity);
-
-  // Outputs, all or nothing.
+// The CSVs and the figure, staged in `batch` and committed (all or nothing).
+std::vector<fs::path> write_sweep_outputs(const SceneDocument& doc, const Sweep& sweep, const std::vector<Point>& points,
+                                          const ps::WindowMap& map, const PhaseFlags& flags,
+                                          const Invocation& invocation, OutputBatch& batch) {
+  const SimulateScene& scene = sweep.scene;
   Metadata metadata = run_metadata(invocation, scene.file.string());
   for (const auto& m : scene.metadata) {
     metadata.push_back(m);
@@ -715,29 +733,26 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   }
   metadata.push_back({"prediction.level", "unique period-1 (ps::classify)", ""});
   metadata.push_back({"prediction.max_error", fmt::format("{:.3g}", map.max_error), "bead diameters"});
-  OutputBatch batch(scene.output_dir);
   batch.track_as("phase-diagram " + scene.name);
-  write_points_csv(batch.stage("phase_diagram.csv"), metadata, points, names);
+  write_points_csv(batch.stage("phase_diagram.csv"), metadata, points, sweep.names);
   write_runs_csv(batch.stage("phase_diagram_runs.csv"), metadata, points);
-  if (figure) {
+  if (sweep.gnuplot) {
     const FigureOptions fig = read_figure_options(doc, "observe.figure");
     const double key_top = doc.number("observe.figure.gamma_max");
-    const double top = key_top > 0.0 ? key_top : 1.15 * amplitudes.back() + (amplitudes.back() == 0.0 ? 0.1 : 0.0);
-    render_figure(batch, *gnuplot, "phase_diagram", figure_script(fig, doc, scene, map, points, top), fig.keep_script);
+    const double top = key_top > 0.0 ? key_top : 1.15 * sweep.amplitudes.back() + (sweep.amplitudes.back() == 0.0 ? 0.1 : 0.0);
+    render_figure(batch, *sweep.gnuplot, "phase_diagram", figure_script(fig, doc, scene, map, points, top), fig.keep_script);
   }
-  const auto written = batch.commit();
-  std::error_code ec;
-  // Removed only when asked (run.keep_checkpoint = false) and only if it is this sweep's
-  // (with run.checkpoints = false a checkpoint found there is someone else's).
-  if (!scene.keep_checkpoint && scene.write_checkpoints) fs::remove(scene.checkpoint, ec);
-  remove_checkpoint_temporaries(scene.checkpoint);
+  return batch.commit();
+}
 
-  // Summary.
+void print_sweep_summary(const Sweep& sweep, const std::vector<Point>& points, const Results& results,
+                         const SweepRuns& runs, const ps::WindowMap& map, double predict_seconds) {
+  const SimulateScene& scene = sweep.scene;
   const auto& p = scene.system;
   fmt::print("{}: bilayer of {} beads, L = {}, H = {}, g = {}; {} frequencies x {} amplitudes, {} run{} each to t = {} "
              "(seed {}{})\n",
              scene.name, p.total(), format_number(p.box), format_number(p.room), format_number(p.gravity),
-             frequencies.size(), amplitudes.size(), scene.runs, scene.runs == 1 ? "" : "s", format_number(scene.t_end),
+             sweep.frequencies.size(), sweep.amplitudes.size(), scene.runs, scene.runs == 1 ? "" : "s", format_number(scene.t_end),
              p.seed, scene.runs == 1 ? "" : fmt::format("..{}", p.seed + std::uint64_t(scene.runs - 1)));
   fmt::print("  {:>8} {:>8} {:>8}  {:<28} {:<10} {:>16}  {}\n", "f", "Γ", "Γω²/g", "predicted (unique period-1)",
              "simulated", "S/S_relabelled", "agrees");
@@ -749,7 +764,7 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
     if (verdict == "split") verdict = fmt::format("split {}/{}", pt.segregated_runs, pt.runs.size());
     const std::string agrees = pt.agrees();
     fmt::print("  {:>8} {:>8} {:>8.3g}  {:<28} {:<10} {:>16}  {}\n", format_number(pt.frequency),
-               format_number(pt.amplitude), pt.accel_over_g, region_text(pt.region, names), verdict, ratio,
+               format_number(pt.amplitude), pt.accel_over_g, region_text(pt.region, sweep.names), verdict, ratio,
                agrees.empty() ? "(open)" : agrees);
     if (agrees.empty()) {
       ++open;
@@ -784,21 +799,55 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
       overlap = std::max(overlap, r->max_overlap);
       penetration = std::max(penetration, r->max_penetration);
     }
-  for (const auto& t : todo) run_wall += results.at(t.key()).wall_seconds;
-  if (todo.empty())
-    fmt::print("  runs: none simulated, all {} from the checkpoint\n", reused);
+  for (const auto& t : runs.todo) run_wall += results.at(t.key()).wall_seconds;
+  if (runs.todo.empty())
+    fmt::print("  runs: none simulated, all {} from the checkpoint\n", runs.reused);
   else
-    fmt::print("  runs: {} simulated in {} on {} thread{} ({:.3g} s of run time each on average){}\n", todo.size(),
-               format_duration(wall), jobs.parallelism(), jobs.parallelism() == 1 ? "" : "s", run_wall / double(todo.size()),
-               reused > 0 ? fmt::format(", {} from the checkpoint", reused) : "");
+    fmt::print("  runs: {} simulated in {} on {} thread{} ({:.3g} s of run time each on average){}\n",
+               runs.todo.size(), format_duration(runs.wall), runs.threads, runs.threads == 1 ? "" : "s",
+               run_wall / double(runs.todo.size()),
+               runs.reused > 0 ? fmt::format(", {} from the checkpoint", runs.reused) : "");
   fmt::print("  invariant checks: {} passed (tolerance {}; deepest overlap {:.3g}, deepest plate penetration {:.3g}); "
              "{} collisions made elastic by TC\n",
              checks, format_number(scene.invariant_tolerance), overlap, penetration, tc);
   fmt::print("  prediction: {} window searches in {:.3g} s, largest boundary error {:.2g} in Γ\n",
-             map.points.size() * spec.size(), predict_seconds, map.max_error);
+             map.points.size() * sweep.spec.size(), predict_seconds, map.max_error);
+  std::error_code ec;
   if (scene.keep_checkpoint && fs::exists(scene.checkpoint, ec))
     fmt::print("  checkpoint kept: {} ({} finished runs; --resume reuses them; {} written this process)\n",
-               scene.checkpoint.string(), results.size(), checkpoints_written);
+               scene.checkpoint.string(), results.size(), runs.checkpoints_written);
+}
+
+void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
+  const std::vector<std::string> species = scene_species(flags.scene);
+  const auto schema = phase_diagram_schema(species);
+  if (flags.scene_keys) {
+    std::cout << format_schema(*schema);
+    return;
+  }
+  const SceneDocument doc = load_scene(flags.scene, *schema, flags.keys, flags.observe, kOutputs);
+  const Sweep sweep = read_sweep(doc, flags);
+  const SimulateScene& scene = sweep.scene;
+  for (const auto& note : scene.notes) std::cerr << note << "\n";  // every check has passed
+
+  // First (about a second): a bad window search fails before the runs, not after them.
+  const auto tp = Clock::now();
+  const ps::WindowMap map = ps::window_map(sweep.base, sweep.spec, ps::MapAxis::Frequency, sweep.map_axis, sweep.window);
+  const double predict_seconds = std::chrono::duration<double>(Clock::now() - tp).count();
+
+  Results results;  // every finished run, this grid's and (from the checkpoint) others'
+  const SweepRuns runs = run_sweep(sweep, flags, results);
+  const std::vector<Point> points =
+      make_points(sweep.frequencies, sweep.amplitudes, scene.runs, results, map, scene.system.gravity);
+  OutputBatch batch(scene.output_dir);
+  const auto written = write_sweep_outputs(doc, sweep, points, map, flags, invocation, batch);
+  std::error_code ec;
+  // Removed only when asked (run.keep_checkpoint = false) and only if it is this sweep's
+  // (with run.checkpoints = false a checkpoint found there is someone else's).
+  if (!scene.keep_checkpoint && scene.write_checkpoints) fs::remove(scene.checkpoint, ec);
+  remove_checkpoint_temporaries(scene.checkpoint);
+
+  print_sweep_summary(sweep, points, results, runs, map, predict_seconds);
   print_written(written, batch);
 }
 

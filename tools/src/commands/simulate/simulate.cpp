@@ -307,11 +307,7 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
     std::cout << format_schema(*schema);
     return;
   }
-  SceneDocument doc = flags.scene.empty() ? SceneDocument::empty() : SceneDocument::from_file(flags.scene);
-  doc.check(*schema);  // the file's own problems first, with its line numbers
-  flags.keys.apply(doc);
-  apply_observe(doc, flags.observe, observer_names());
-  doc.check(*schema);  // then the flags' values
+  const SceneDocument doc = load_scene(flags.scene, *schema, flags.keys, flags.observe, observer_names());
   SimulateSetup setup = read_simulate(doc);
   const SimulateScene& scene = setup.scene;
   SceneObservers& observers = setup.observers;
