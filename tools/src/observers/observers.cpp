@@ -2,6 +2,15 @@
 
 namespace syncseg::tools {
 
+// The bindings, each defined in its own file of this folder. Adding an observer is its
+// edmd file, its binding file here, and its line in this declaration and this list (and
+// in tools/CMakeLists.txt): an explicit list, since a static library drops objects that
+// would register themselves.
+const ObserverBinding& snapshots_binding();
+const ObserverBinding& collision_angles_binding();
+const ObserverBinding& plate_phases_binding();
+const ObserverBinding& segregation_binding();
+
 const std::vector<const ObserverBinding*>& observer_bindings() {
   static const std::vector<const ObserverBinding*> bindings = {&snapshots_binding(), &collision_angles_binding(),
                                                                &plate_phases_binding(), &segregation_binding()};

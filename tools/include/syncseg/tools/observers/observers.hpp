@@ -14,11 +14,6 @@
 
 namespace syncseg::tools {
 
-const ObserverBinding& snapshots_binding();
-const ObserverBinding& collision_angles_binding();
-const ObserverBinding& plate_phases_binding();
-const ObserverBinding& segregation_binding();
-
 /// Every binding, in the order of the schema, the checkpoint, the outputs and the summary.
 const std::vector<const ObserverBinding*>& observer_bindings();
 /// Their names (--observe's allowed values).
