@@ -7,6 +7,9 @@ syncseg_add_test(tools_scene_test SOURCES tools_scene_test.cpp LIBS syncseg_tool
 syncseg_add_test(tools_csv_test SOURCES tools_csv_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_output_test SOURCES tools_output_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_jobs_test SOURCES tools_jobs_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_regression_integer_range_test SOURCES tools_regression_integer_range_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_regression_checkpoint_appended_test SOURCES tools_regression_checkpoint_appended_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_regression_scene_size_test SOURCES tools_regression_scene_size_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_contact_reference_test SOURCES tools_contact_reference_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_json_test SOURCES tools_json_test.cpp LIBS syncseg_tools)
 # The observer bindings of `syncseg simulate`: schema, --observe, checkpoint places, resume.

@@ -160,7 +160,10 @@ std::string read_checkpoint_file(const fs::path& path, CheckpointKind kind) {
   }
   std::uint64_t size = 0;
   std::memcpy(&size, bytes.data() + kHeadMagicVersionKind, sizeof size);
-  if (size != bytes.size() - head - sizeof(std::uint64_t)) throw damaged("truncated");
+  const std::size_t held = bytes.size() - head - sizeof(std::uint64_t);  // the payload's room
+  const auto bytes_text = [](std::uint64_t n) { return fmt::format("{} byte{}", n, n == 1 ? "" : "s"); };
+  if (size > held) throw damaged("truncated: " + bytes_text(size - held) + " short");
+  if (size < held) throw damaged(bytes_text(held - size) + " more than it was written with, after its end");
   std::string payload = bytes.substr(head, size);
   std::uint64_t checksum = 0;
   std::memcpy(&checksum, bytes.data() + head + size, sizeof checksum);

@@ -105,25 +105,36 @@ void refuse_underflows(const toml::table& table, std::string_view text, const st
 
 }  // namespace
 
+std::string read_scene_text(const std::filesystem::path& file) {
+  // A directory opens as an empty stream: it would run the defaults under its name.
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(fmt::format("{}: is a directory, not a scene file", file.string()));
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open scene file: {}", file.string(), std::strerror(errno)));
+  // Read in pieces up to one byte past the cap: a device never ends, so its size says nothing.
+  std::string text;
+  char piece[1 << 16];
+  while (text.size() <= kMaxSceneBytes && in.read(piece, sizeof piece).gcount() > 0)
+    text.append(piece, std::size_t(in.gcount()));
+  if (text.size() > kMaxSceneBytes)
+    throw InputError(fmt::format("{}: larger than a scene file may be (allowed at most {} MiB): is it the right file?",
+                                 file.string(), kMaxSceneBytes >> 20));
+  return text;
+}
+
 SceneDocument SceneDocument::from_file(const std::filesystem::path& file) {
   SceneDocument doc;
   doc.file_ = file;
   doc.source_name_ = file.string();
-  // A directory opens as an empty stream: it would run the defaults under its name.
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec))
-    throw InputError(fmt::format("{}: is a directory, not a scene file", doc.source_name_));
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open scene file: {}", doc.source_name_, std::strerror(errno)));
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = read_scene_text(file);
   try {
-    doc.root_ = toml::parse(text.str(), doc.source_name_);
+    doc.root_ = toml::parse(text, doc.source_name_);
   } catch (const toml::parse_error& e) {
     throw InputError(fmt::format("{}:{}: TOML syntax error: {} (column {})", doc.source_name_,
                                  e.source().begin.line, one_line(e.description()), e.source().begin.column));
   }
-  refuse_underflows(doc.root_, text.str(), doc.source_name_, "");
+  refuse_underflows(doc.root_, text, doc.source_name_, "");
   // An empty file (or one of comments only) is most likely the wrong file or a truncated one:
   // running the defaults under its name would hide that.
   if (doc.root_.empty())
@@ -280,7 +291,7 @@ void SceneDocument::check_value(const toml::node& node, const KeySpec& spec, con
     case ValueKind::Integer: {
       const auto* i = node.as_integer();
       if (!i) return wrong_type();
-      if (!spec.checked_by_core && !spec.range.contains(double(i->get()))) out_of_range();
+      if (!spec.checked_by_core && !spec.range.contains_integer(i->get())) out_of_range();
       break;
     }
     case ValueKind::Boolean:

@@ -82,6 +82,36 @@ bool Range::contains(double value) const noexcept {
   return true;
 }
 
+namespace {
+
+// value >= bound, exactly (an int64 is not always a double, nor a double an int64).
+bool at_least_exactly(std::int64_t value, double bound) noexcept {
+  if (bound <= -0x1p63) return true;
+  if (bound >= 0x1p63) return false;
+  const double up = std::ceil(bound);  // in (-2^63, 2^63]: convertible unless 2^63
+  return up >= 0x1p63 ? false : value >= std::int64_t(up);
+}
+// value <= bound, exactly.
+bool at_most_exactly(std::int64_t value, double bound) noexcept {
+  if (bound >= 0x1p63) return true;
+  if (bound < -0x1p63) return false;
+  return value <= std::int64_t(std::floor(bound));  // floor in [-2^63, 2^63): convertible
+}
+
+}  // namespace
+
+bool Range::contains_integer(std::int64_t value) const noexcept {
+  if (lower_) {
+    const bool above = lower_open_ ? !at_most_exactly(value, *lower_) : at_least_exactly(value, *lower_);
+    if (!above) return false;
+  }
+  if (upper_) {
+    const bool below = upper_open_ ? !at_least_exactly(value, *upper_) : at_most_exactly(value, *upper_);
+    if (!below) return false;
+  }
+  return true;
+}
+
 bool Range::contains(std::string_view value) const {
   return choices_.empty() || std::find(choices_.begin(), choices_.end(), value) != choices_.end();
 }

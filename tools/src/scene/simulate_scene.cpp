@@ -407,11 +407,13 @@ std::vector<std::string> scene_species(const std::filesystem::path& file) {
   std::vector<std::string> names;
   if (!file.empty()) {
     try {
-      const toml::table root = toml::parse_file(file.string());
+      const toml::table root = toml::parse(read_scene_text(file), file.string());
       if (const auto* species = root["species"].as_table())
         for (auto&& [key, node] : *species) names.emplace_back(key.str());
     } catch (const toml::parse_error&) {
       // Reported with its line by SceneDocument::from_file.
+    } catch (const InputError&) {
+      // Not readable as a scene (missing, a folder, too large): from_file says so.
     }
   }
   std::sort(names.begin(), names.end());

@@ -6,6 +6,7 @@
 // Use: from_file (or empty) → set() for each flag given → check(schema) → typed reads,
 // which return the scene's value or the schema's default.
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -21,6 +22,15 @@
 #include "syncseg/tools/scene/schema.hpp"
 
 namespace syncseg::tools {
+
+/// The most a scene file may hold: a scene is a few kilobytes (a grid of a hundred thousand
+/// values still fits); more is the wrong file (a device such as /dev/zero would be read until
+/// memory ran out).
+inline constexpr std::size_t kMaxSceneBytes = std::size_t(4) << 20;
+
+/// The bytes of a scene file, at most kMaxSceneBytes; InputError naming the file otherwise
+/// (also for a directory or a file that cannot be opened).
+std::string read_scene_text(const std::filesystem::path& file);
 
 class SceneDocument {
  public:

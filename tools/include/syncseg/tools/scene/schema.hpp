@@ -38,6 +38,9 @@ class Range {
   static Range one_of(std::vector<std::string> choices);
 
   bool contains(double value) const noexcept;
+  /// An integer key's value, compared exactly: 2^53 + 1 is above an upper end of 2^53,
+  /// although as a double it would round onto it.
+  bool contains_integer(std::int64_t value) const noexcept;
   bool contains(std::string_view value) const;
   const std::vector<std::string>& choices() const noexcept { return choices_; }
   /// "> 0 (finite)", ">= 1 (finite)", "[0, 1]", "[0, 1)", "(0, 1)", "one of \"beads\", \"species\"",
