@@ -52,6 +52,13 @@ void require_in_half_open(const std::string& name, double value, double lo, doub
     throw ParameterError(name, value, "[" + number(lo) + ", " + number(hi) + ")");
 }
 
+void require_resolved_gap(double amplitude, double room) {
+  if (amplitude > kMaxAmplitudeOverRoom * room)
+    throw ParameterError("drive.amplitude", amplitude,
+                         "<= 2^32 x gap.H = " + number(kMaxAmplitudeOverRoom * room) +
+                             " (beyond, double precision cannot resolve a bead's place in the gap)");
+}
+
 void Drive::validate() const {
   require_non_negative("drive.amplitude", amplitude);
   require_positive("drive.frequency", frequency);
@@ -72,6 +79,7 @@ double BeadPlateParams::gravity_ratio() const noexcept {
 void BeadPlateParams::validate() const {
   drive.validate();
   require_positive("gap.H", room);
+  require_resolved_gap(drive.amplitude, room);
   require_non_negative("gravity", gravity);
   require_in_closed("restitution", restitution, 0.0, 1.0);
 }

@@ -162,6 +162,18 @@ AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowR
   basin.validate();
   core::require_positive("attractor.probe_step", probe_step);
   core::require_positive("attractor.resolution", resolution);
+  // The bisection can narrow an end to one ulp of Γ, no further: a finer resolution would
+  // never be met (1e-17 at Γ ~ 0.2 looped for ever).
+  double top = 0.0;
+  for (const auto& u : windows.unique) top = std::max(top, std::abs(u.high.gamma));
+  const double finest = std::nextafter(top, core::kInf) - top;
+  if (resolution < finest) {
+    std::ostringstream allowed;
+    allowed.precision(3);
+    allowed << ">= " << finest << " (one ulp of the window's largest Gamma, " << top
+            << ": the finest double precision resolves)";
+    throw core::ParameterError("attractor.resolution", resolution, allowed.str());
+  }
   AttractorWindow out;
   out.probe_step = probe_step;
 
@@ -188,6 +200,7 @@ AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowR
   auto bisect = [&](double good, double bad, std::string& reason) {
     while (std::abs(bad - good) > resolution) {
       const double mid = 0.5 * (good + bad);
+      if (mid == good || mid == bad) break;  // adjacent doubles: nothing left between them
       std::string r;
       if (check(mid, r)) good = mid;
       else {

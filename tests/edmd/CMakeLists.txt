@@ -33,3 +33,5 @@ syncseg_add_test(edmd_regression_huge_box_test SOURCES regression_huge_box_test.
                  LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_regression_sample_times_test SOURCES regression_sample_times_test.cpp
                  LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_regression_unresolved_amplitude_test SOURCES regression_unresolved_amplitude_test.cpp
+                 LIBS syncseg::edmd LABELS edmd)

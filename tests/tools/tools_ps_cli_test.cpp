@@ -194,6 +194,14 @@ TEST_CASE("window: bad input exits 2 with one line and writes nothing") {
   CHECK(both.status == 2);
   CHECK_THAT(both.err, Contains("--attractor: At Most 1 required but received 2"));
 
+  // A resolution double precision cannot resolve ran for ever (regression_attractor_resolution).
+  ws.write("fine.toml", "[attractor]\nresolution = 1e-17\n");
+  const Result fine = ws.run("window fine.toml");
+  CHECK(fine.status == 2);
+  CHECK(fine.err == "fine.toml:2: key 'attractor.resolution' = 1e-17 is out of range: allowed >= "
+                    "2.220446049250313e-16 (one ulp of window.gamma_high = 1: finer is not resolved in double "
+                    "precision)\n");
+
   const Result one = ws.run("window --eps 0.5 --H 0.5 --f 50 --g 980 --out x --csv --gamma-range 1");
   CHECK(one.status == 2);
   CHECK_THAT(one.err, StartsWith("--gamma-range: expected two numbers LOW,HIGH, got 1"));

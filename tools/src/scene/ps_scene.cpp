@@ -212,6 +212,15 @@ AttractorRequest read_attractor_request(const SceneDocument& doc) {
   a.probe_step = doc.number("attractor.probe_step");
   a.resolution = doc.number("attractor.resolution");
   doc.validate_with([&] { b.validate(); }, attractor_keys());
+  // The windows lie below window.gamma_high, and the bisection narrows an end to one ulp of
+  // Γ at best: a finer resolution could never be met (1e-17 ran for ever).
+  const double high = doc.number("window.gamma_high");
+  const double finest = std::nextafter(high, std::numeric_limits<double>::infinity()) - high;
+  if (a.resolution < finest)
+    doc.fail_out_of_range("attractor.resolution", format_number(a.resolution),
+                          fmt::format(">= {} (one ulp of window.gamma_high = {}: finer is not resolved in double "
+                                      "precision)",
+                                      format_number(finest), format_number(high)));
   return a;
 }
 

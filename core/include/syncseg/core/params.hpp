@@ -35,6 +35,13 @@ void require_non_negative(const std::string& name, double value);   // [0, inf)
 void require_in_closed(const std::string& name, double value, double lo, double hi);  // [lo, hi]
 void require_in_half_open(const std::string& name, double value, double lo, double hi);  // [lo, hi)
 
+/// The largest drive amplitude over the gap H that double precision resolves: at Γ = 2^32 H
+/// a plate's position carries H to about 1e-6 of itself; far beyond, a bead's place in the
+/// gap is lost in the rounding of Γ sin ωt and a run stops advancing (Γ = 1e30 did).
+inline constexpr double kMaxAmplitudeOverRoom = 0x1p32;
+/// ParameterError("drive.amplitude") unless amplitude <= kMaxAmplitudeOverRoom * room.
+void require_resolved_gap(double amplitude, double room);
+
 /// Sinusoidal drive of both plates: displacement Γ sin ωt.
 struct Drive {
   double amplitude = 0.1;   ///< Γ, in bead diameters; >= 0.
