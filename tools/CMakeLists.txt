@@ -33,12 +33,14 @@ add_library(syncseg_tools STATIC
   src/cli/text.cpp
   src/cli/cli.cpp
   src/cli/progress.cpp
+  src/cli/signals.cpp
   # io/: file formats: CSV with # headers, JSON, extended XYZ, all-or-nothing output batches.
   src/io/run_info.cpp
   src/io/csv.cpp
   src/io/xyz.cpp
   src/io/output.cpp
   src/io/gnuplot.cpp
+  src/io/temporaries.cpp
   # scene/: the TOML document, the key schema, and each family of subcommands' scene.
   src/scene/schema.cpp
   src/scene/scene_document.cpp
@@ -52,6 +54,7 @@ add_library(syncseg_tools STATIC
   src/figures/simulate.cpp
   # run/: carrying simulations through: checkpoints.
   src/run/checkpoint.cpp
+  src/run/folder_lock.cpp
   # observers/: one binding per edmd observer of `simulate` (keys, reading, runs, checkpoint, outputs).
   src/observers/binding.cpp
   src/observers/observers.cpp

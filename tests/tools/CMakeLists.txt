@@ -10,6 +10,12 @@ syncseg_add_test(tools_jobs_test SOURCES tools_jobs_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_regression_integer_range_test SOURCES tools_regression_integer_range_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_regression_checkpoint_appended_test SOURCES tools_regression_checkpoint_appended_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_regression_scene_size_test SOURCES tools_regression_scene_size_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_signals_test SOURCES tools_signals_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_folder_lock_test SOURCES tools_folder_lock_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_regression_checkpoint_temporaries_test SOURCES tools_regression_checkpoint_temporaries_test.cpp
+                 LIBS syncseg_tools)
+syncseg_add_test(tools_regression_checkpoint_rename_error_test SOURCES tools_regression_checkpoint_rename_error_test.cpp
+                 LIBS syncseg_tools)
 syncseg_add_test(tools_contact_reference_test SOURCES tools_contact_reference_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_json_test SOURCES tools_json_test.cpp LIBS syncseg_tools)
 # The observer bindings of `syncseg simulate`: schema, --observe, checkpoint places, resume.
@@ -35,6 +41,13 @@ add_dependencies(tools_simulate_test syncseg)
 syncseg_add_test(tools_phase_diagram_test SOURCES tools_phase_diagram_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_test syncseg)
+# Issue 16's faults of runs that share a folder, and of signals, end to end (the program).
+foreach(name tools_regression_shared_folder_test tools_regression_foreign_checkpoint_test
+        tools_regression_stop_signals_test)
+  syncseg_add_test(${name} SOURCES ${name}.cpp LIBS syncseg_tools)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  add_dependencies(${name} syncseg)
+endforeach()
 
 # The one-way flow between the libraries and between tools' layers, from the #includes.
 add_test(NAME tools_layers_test

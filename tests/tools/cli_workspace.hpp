@@ -2,14 +2,20 @@
 // For the end-to-end tests: runs the built `syncseg` program in a private directory and
 // captures its exit status, stdout and stderr.
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "syncseg/tools/io/output.hpp"
@@ -33,6 +39,23 @@ inline std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
+// A file's lines but the header lines that differ between two runs of one scene (the date
+// and the command line).
+inline std::string without_run_lines(const std::string& text) {
+  std::string out;
+  for (const auto& line : lines_of(text))
+    if (line.rfind("# date = ", 0) != 0 && line.rfind("# command = ", 0) != 0) out += line + "\n";
+  return out;
+}
+
+// The data rows (and the column row) of a CSV, without its "# key = value" header.
+inline std::vector<std::string> data_rows(const std::string& csv) {
+  std::vector<std::string> out;
+  for (const auto& line : lines_of(csv))
+    if (!line.empty() && line[0] != '#') out.push_back(line);
+  return out;
+}
+
 // A hidden file left in an output directory: a temporary (the manifest of outputs is not one).
 inline bool is_leftover_temporary(const fs::path& p) {
   const std::string name = p.filename().string();
@@ -42,6 +65,78 @@ inline bool is_leftover_temporary(const fs::path& p) {
 struct Result {
   int status = -1;
   std::string out, err;
+};
+
+// `syncseg <args...>` started in `dir` without waiting for it (stdout and stderr to
+// <name>.out, <name>.err there), to be signalled or waited for. Killed at destruction if
+// still running.
+class Spawned {
+ public:
+  Spawned(const fs::path& dir, const std::string& name, const std::vector<std::string>& args)
+      : out_(dir / (name + ".out")), err_(dir / (name + ".err")) {
+    std::vector<std::string> all = {SYNCSEG_PROGRAM};
+    all.insert(all.end(), args.begin(), args.end());
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      std::vector<char*> argv;
+      for (auto& a : all) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      if (::chdir(dir.c_str()) != 0 || !std::freopen(out_.c_str(), "w", stdout) ||
+          !std::freopen(err_.c_str(), "w", stderr))
+        ::_exit(127);
+      ::execv(SYNCSEG_PROGRAM, argv.data());
+      ::_exit(127);
+    }
+  }
+  ~Spawned() {
+    if (pid_ > 0 && !waited_) {
+      ::kill(pid_, SIGKILL);
+      int status = 0;
+      ::waitpid(pid_, &status, 0);
+    }
+  }
+  Spawned(const Spawned&) = delete;
+  Spawned& operator=(const Spawned&) = delete;
+
+  pid_t pid() const { return pid_; }
+  bool started() const { return pid_ > 0; }
+  void signal(int sig) const { ::kill(pid_, sig); }
+  std::string err() const { return read_all(err_); }
+  /// Polls `ready` every millisecond until it holds or `timeout` passes (generous: a loaded
+  /// CI machine is slow); false on timeout or when the process ended first.
+  bool wait_until(const std::function<bool()>& ready, std::chrono::seconds timeout) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < timeout) {
+      if (ready()) return true;
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        ended_early_ = status;
+        return ready();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
+  }
+  /// The raw wait status (WIFEXITED, WIFSIGNALED ...), once the process has ended.
+  int wait() {
+    if (waited_) return status_;
+    waited_ = true;
+    if (ended_early_) return status_ = *ended_early_;
+    ::waitpid(pid_, &status_, 0);
+    return status_;
+  }
+  /// Exit status, -1 when ended by a signal.
+  int exit_status() {
+    const int raw = wait();
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  }
+
+ private:
+  fs::path out_, err_;
+  pid_t pid_ = -1;
+  mutable std::optional<int> ended_early_;
+  bool waited_ = false;
+  int status_ = 0;
 };
 
 // A private directory per test case (ctest runs them as separate, possibly parallel, processes).

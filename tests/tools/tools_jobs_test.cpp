@@ -94,3 +94,24 @@ TEST_CASE("the thread count is checked, naming the flag") {
                     "--threads: 257 is out of range: allowed 0 (every core) to 256");
   CHECK_NOTHROW(ThreadJobsOptions{.threads = 0}.validate());
 }
+
+TEST_CASE("an interrupt from outside stops handing out jobs, the jobs under way see it, and run() returns") {
+  std::atomic<int> interrupt{0};
+  ThreadJobs jobs({.threads = 2, .interrupt = &interrupt});
+  constexpr std::size_t kJobs = 100;
+  std::atomic<std::size_t> started{0};
+  std::vector<int> finished_count(kJobs, 0);
+  jobs.run(
+      kJobs,
+      [&](std::size_t i, const JobContext& context) {
+        ++started;
+        if (i == 10) interrupt = 15;  // as a signal handler would, from nowhere in particular
+        return !context.stopping();   // a long job abandons when it sees it
+      },
+      [&](std::size_t i) { ++finished_count[i]; });
+  // Each of the two threads may have taken one more job before it looked again.
+  CHECK(started <= 13);
+  int finished = 0;
+  for (const int n : finished_count) finished += n;
+  CHECK(finished < int(started));
+}

@@ -27,6 +27,7 @@ using Catch::Matchers::Contains;
 using syncseg_test::read_all;
 using syncseg_test::lines_of;
 using syncseg_test::Workspace;
+using syncseg_test::data_rows;
 
 namespace {
 
@@ -47,14 +48,6 @@ tile = 2
 [output]
 dir = "results"
 )";
-
-// The data rows (and the column row) of a CSV, without its "# key = value" header.
-std::vector<std::string> data_rows(const std::string& csv) {
-  std::vector<std::string> out;
-  for (const auto& line : lines_of(csv))
-    if (!line.empty() && line[0] != '#') out.push_back(line);
-  return out;
-}
 
 // Column `name` of each data row, keyed by the row's first two fields (f, gamma).
 std::map<std::string, std::string> column(const std::string& csv, const std::string& name) {

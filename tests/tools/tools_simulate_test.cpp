@@ -37,6 +37,7 @@ using syncseg_test::read_all;
 using syncseg_test::lines_of;
 using syncseg_test::Result;
 using syncseg_test::Workspace;
+using syncseg_test::without_run_lines;
 
 namespace {
 
@@ -61,14 +62,6 @@ std::string error_of(const std::string& text, std::vector<std::string> species =
 }
 
 bool have_gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
-
-// A CSV without the header lines that differ between two runs of one scene.
-std::string without_run_lines(const std::string& csv) {
-  std::string out;
-  for (const auto& line : lines_of(csv))
-    if (line.rfind("# date = ", 0) != 0 && line.rfind("# command = ", 0) != 0) out += line + "\n";
-  return out;
-}
 
 const char* kTinyScene = R"(name = "tiny"
 [system]

@@ -149,6 +149,10 @@ int run_app(CLI::App& app, int argc, const char* const* argv) {
     std::cout.flush();
     std::cerr << one_line(e.what()) << std::endl;
     return int(ExitCode::BadInput);
+  } catch (const InterruptedError& e) {
+    std::cout.flush();
+    std::cerr << command_path(app) << ": " << one_line(e.what()) << std::endl;
+    return int(ExitCode::Interrupted);
   } catch (const RunError& e) {
     std::cout.flush();
     std::cerr << command_path(app) << ": run failed: " << one_line(e.what()) << std::endl;

@@ -25,6 +25,7 @@
 #include "syncseg/tools/scene/bounce_scene.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
 #include "syncseg/tools/scene/scene_flags.hpp"
+#include "syncseg/tools/run/folder_lock.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -187,6 +188,7 @@ void run_bounce(const BounceFlags& flags, const Invocation& invocation) {
   }
   SceneDocument doc = load_scene(flags.scene, bounce_scene_schema(), flags.keys, flags.observe, kObservables);
   const BounceScene scene = read_bounce_scene(doc);
+  const FolderLock lock(scene.output_dir, "output.dir", "--out");  // one run per folder, before any output
   const core::EnsembleSpec& spec = scene.ensemble;
 
   std::optional<std::filesystem::path> gnuplot;

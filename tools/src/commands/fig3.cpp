@@ -31,6 +31,7 @@
 #include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/io/run_info.hpp"
 #include "syncseg/tools/scene/ps_scene.hpp"
+#include "syncseg/tools/run/folder_lock.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -375,6 +376,7 @@ void run_fig3(const Fig3Flags& flags, const Invocation& invocation) {
   }
   SceneDocument doc = load_scene(flags.scene, fig3_scene_schema(), flags.keys);
   const Fig3Scene scene = read_fig3_scene(doc, flags.no_figure);
+  const FolderLock lock(scene.output_dir, "output.dir", "--out");  // one run per folder, before any output
   const Fig3Result result = compute_fig3(scene, flags.quiet);
   OutputBatch batch(scene.output_dir);
   const auto written = write_fig3_outputs(doc, scene, result, invocation, batch);

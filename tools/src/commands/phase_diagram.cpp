@@ -37,6 +37,7 @@
 #include "syncseg/ps_analysis/window_map.hpp"
 #include "syncseg/tools/cli/errors.hpp"
 #include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/tools/cli/signals.hpp"
 #include "syncseg/tools/cli/text.hpp"
 #include "syncseg/tools/commands/commands.hpp"
 #include "syncseg/tools/figures/regions.hpp"
@@ -46,6 +47,7 @@
 #include "syncseg/tools/io/run_info.hpp"
 #include "syncseg/tools/jobs/jobs.hpp"
 #include "syncseg/tools/run/checkpoint.hpp"
+#include "syncseg/tools/run/folder_lock.hpp"
 #include "syncseg/tools/scene/ps_scene.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
 #include "syncseg/tools/scene/scene_keys.hpp"
@@ -239,10 +241,10 @@ Results restore(const std::string& fingerprint, const std::string& payload, cons
 
 // One run of one point: the scene's bilayer at (f, Γ), seed system.seed + k, to t_end,
 // invariant checks on the scene's grid and at the end; `advance` is told the simulated
-// time done since its last call (for the progress line); nothing when `stop` was raised
+// time done since its last call (for the progress line); nothing when `stopping` was raised
 // before the end (abandoned). Pure of I/O: safe on any thread.
 std::optional<RunResult> run_task(const SimulateScene& scene, const edmd::SegregationOptions& verdict, const Task& task,
-                                  const std::function<void(double)>& advance, const std::atomic<bool>& stop) {
+                                  const std::function<void(double)>& advance, const JobContext& stopping) {
   const auto t0 = Clock::now();
   edmd::SystemParams p = scene.system;
   p.drive.amplitude = task.amplitude;
@@ -275,7 +277,7 @@ std::optional<RunResult> run_task(const SimulateScene& scene, const edmd::Segreg
   std::uint64_t next_check = 1, next_tick = 1;
   double reported = 0.0;
   bool checked_at_end = false;
-  while (sim.time() < scene.t_end && !stop.load(std::memory_order_relaxed)) {
+  while (sim.time() < scene.t_end && !stopping.stopping()) {
     // A grid time within a rounding of t_end is t_end: the verdict's sample must fall in the
     // last chunk, at t_end itself (k * (t_end / n) can come out an ulp short of it).
     const auto on_grid = [&](double t) { return t >= scene.t_end * (1.0 - kEndSnap) ? scene.t_end : t; };
@@ -284,7 +286,7 @@ std::optional<RunResult> run_task(const SimulateScene& scene, const edmd::Segreg
     const double target = std::min({scene.t_end, t_check, t_tick});
     edmd::RunStatus status;
     while ((status = sim.run_until(target, kEventsBetweenProgress)) == edmd::RunStatus::Paused) {
-      if (stop.load(std::memory_order_relaxed)) return std::nullopt;  // abandoned mid-chunk
+      if (stopping.stopping()) return std::nullopt;  // abandoned mid-chunk
       advance(sim.time() - reported);
       reported = sim.time();
     }
@@ -300,7 +302,7 @@ std::optional<RunResult> run_task(const SimulateScene& scene, const edmd::Segreg
     reported = target;
     if (target >= scene.t_end) break;
   }
-  if (sim.time() < scene.t_end && stop.load(std::memory_order_relaxed)) return std::nullopt;  // abandoned
+  if (sim.time() < scene.t_end && stopping.stopping()) return std::nullopt;  // abandoned
   if (!checked_at_end) check();
   if (sim.counters().contact_failures > 0)
     throw RunError(fmt::format("{}: {} contact-solver failures", where(), sim.counters().contact_failures));
@@ -685,7 +687,9 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& result
     unwritten = false;
   };
   std::vector<std::optional<RunResult>> finished(todo.size());
-  ThreadJobs jobs(sweep.jobs);
+  ThreadJobsOptions job_options = sweep.jobs;
+  job_options.interrupt = &stop_signal_flag();  // SIGTERM, SIGINT, SIGHUP: the runs under way are abandoned
+  ThreadJobs jobs(job_options);
   std::exception_ptr failure;
   try {
     jobs.run(
@@ -695,7 +699,7 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& result
             const JobLock lock(context.shared);
             done += dt;
             progress.update(done);
-          }, context.stop);
+          }, context);
           return finished[i].has_value();
         },
         [&](std::size_t i) {
@@ -708,7 +712,11 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& result
     failure = std::current_exception();
   }
   progress.finish();
-  if (unwritten && scene.write_checkpoints) {
+  const std::size_t abandoned = std::size_t(std::count(finished.begin(), finished.end(), std::nullopt));
+  const int signal = failure || abandoned == 0 ? 0 : stop_signal();
+  // Interrupted: a checkpoint of what is finished, whatever it holds (none of this process's
+  // runs, before the first finished), so that --resume picks up from here.
+  if ((unwritten || signal != 0) && scene.write_checkpoints) {
     try {
       write_checkpoint();  // the runs finished since the last write (also when one failed)
     } catch (...) {
@@ -716,6 +724,13 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& result
     }
   }
   if (failure) std::rethrow_exception(failure);
+  if (signal != 0)
+    throw InterruptedError(fmt::format(
+        "interrupted by {}: {}; {} of the {} runs to do finished, {} still to run; resume with --resume",
+        signal_name(signal),
+        scene.write_checkpoints ? "checkpoint written to " + scene.checkpoint.string()
+                                : "no checkpoint (run.checkpoints = false)",
+        todo.size() - abandoned, todo.size(), abandoned));
   out.wall = std::chrono::duration<double>(Clock::now() - t0).count();
   out.threads = jobs.parallelism();
   return out;
@@ -828,6 +843,10 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   const SceneDocument doc = load_scene(flags.scene, *schema, flags.keys, flags.observe, kOutputs);
   const Sweep sweep = read_sweep(doc, flags);
   const SimulateScene& scene = sweep.scene;
+  // Before anything is written: one run per folder (its outputs and its checkpoint's).
+  const std::vector<FolderLock> locks = lock_folders({{scene.output_dir, "output.dir", "--out"},
+                                                      {scene.checkpoint.parent_path(), "run.checkpoint", ""}});
+  const StopSignals stop_signals;  // SIGTERM, SIGINT, SIGHUP: a checkpoint, then exit 75
   for (const auto& note : scene.notes) std::cerr << note << "\n";  // every check has passed
 
   // First (about a second): a bad window search fails before the runs, not after them.

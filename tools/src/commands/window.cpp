@@ -31,6 +31,7 @@
 #include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/io/run_info.hpp"
 #include "syncseg/tools/scene/ps_scene.hpp"
+#include "syncseg/tools/run/folder_lock.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -303,6 +304,8 @@ void run_window(const WindowFlags& flags, const Invocation& invocation) {
   const bool csv = doc.boolean("output.csv");
   const std::string dir = doc.string("output.dir");
   const std::filesystem::path output_dir = dir.empty() ? std::filesystem::path("out") / run.name : std::filesystem::path(dir);
+  // One run per folder, before any output (only --csv writes one).
+  const auto lock = lock_folder_of(csv ? output_dir / "windows.csv" : std::filesystem::path(), "output.dir", "--out");
 
   const double steps = double(species.size()) * (run.attractor.enabled ? 2.0 : 1.0);
   Progress progress("window " + run.name, steps, "steps", ProgressOptions{.quiet = flags.quiet});

@@ -30,6 +30,7 @@
 #include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/io/run_info.hpp"
 #include "syncseg/tools/scene/ps_scene.hpp"
+#include "syncseg/tools/run/folder_lock.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -446,6 +447,7 @@ void run_map(const MapFlags& flags, const Invocation& invocation) {
   if (closed_png) gnuplot = require_gnuplot(doc, "observe.closed_form_error");
   const std::string dir = doc.string("output.dir");
   const std::filesystem::path output_dir = dir.empty() ? std::filesystem::path("out") / name : std::filesystem::path(dir);
+  const FolderLock lock(output_dir, "output.dir", "--out");  // one run per folder, before any output
 
   std::vector<ps::SpeciesSpec> spec;
   for (const auto& s : species) spec.push_back({s.name, s.restitution});

@@ -1,9 +1,6 @@
 #include "syncseg/tools/io/output.hpp"
 
-#include <signal.h>
 #include <unistd.h>
-
-#include <cerrno>
 
 #include <algorithm>
 #include <fstream>
@@ -12,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "syncseg/tools/cli/errors.hpp"
+#include "syncseg/tools/io/temporaries.hpp"
 
 namespace fs = std::filesystem;
 
@@ -23,13 +21,7 @@ namespace {
 void remove_orphaned_temporaries(const fs::path& directory) {
   std::error_code ec;
   for (auto it = fs::directory_iterator(directory, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    const auto at = name.rfind(".tmp-");
-    if (name.empty() || name[0] != '.' || at == std::string::npos) continue;
-    const std::string digits = name.substr(at + 5);
-    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
-    const pid_t pid = pid_t(std::stol(digits));
-    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno == EPERM) continue;  // ours, or still running
+    if (temporary_owner(it->path().filename().string()) != TemporaryOwner::Gone) continue;  // ours, or still running
     std::error_code ignored;
     fs::remove(it->path(), ignored);
   }

@@ -28,9 +28,9 @@ void ThreadJobs::run(std::size_t count, const std::function<bool(std::size_t, co
   std::atomic<bool> stop{false};
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
-  const JobContext context{stop, shared};
+  const JobContext context{stop, shared, options_.interrupt};
   auto worker = [&] {
-    while (!stop.load()) {
+    while (!context.stopping()) {
       const std::size_t i = next.fetch_add(1);
       if (i >= count) return;
       try {

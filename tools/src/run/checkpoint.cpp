@@ -14,6 +14,7 @@
 
 #include "syncseg/tools/cli/errors.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/io/temporaries.hpp"
 
 namespace fs = std::filesystem;
 
@@ -116,14 +117,18 @@ void write_checkpoint_file(const fs::path& path, CheckpointKind kind, const std:
     fs::remove(tmp, ec);
     throw;
   }
+  // Each failure's cause is taken before the clean-up, whose own calls would overwrite it
+  // (a rename refused, then the temporary removed, read "Success").
   if (::close(fd) != 0) {
+    const int cause = errno;
     fs::remove(tmp, ec);
-    throw RunError(fmt::format("cannot write checkpoint {}: {}", tmp.string(), std::strerror(errno)));
+    throw RunError(fmt::format("cannot write checkpoint {}: {}", tmp.string(), std::strerror(cause)));
   }
-  fs::rename(tmp, path, ec);
-  if (ec) {
+  std::error_code renamed;
+  fs::rename(tmp, path, renamed);
+  if (renamed) {
     fs::remove(tmp, ec);
-    throw RunError(fmt::format("cannot move checkpoint into place at {}: {}", path.string(), ec.message()));
+    throw RunError(fmt::format("cannot move checkpoint into place at {}: {}", path.string(), renamed.message()));
   }
   // The rename itself reaches the disk with the directory.
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -185,17 +190,21 @@ void note_checkpoint_replaced(const fs::path& path, CheckpointKind kind, std::st
   std::cerr << fmt::format("note: {} exists; starting afresh (it will be replaced; {})\n", path.string(), resume_hint);
 }
 
-void remove_checkpoint_temporaries(const std::filesystem::path& path) noexcept {
+void remove_checkpoint_temporaries(const fs::path& path) noexcept {
   std::error_code ec;
-  const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
-  std::string stale_prefix = ".";  // appended, not "." + name + ...: GCC 12 warns falsely (-Wrestrict) on that
-  stale_prefix += path.filename().string();
-  stale_prefix += ".tmp-";
-  std::vector<std::filesystem::path> stale;
-  for (auto it = std::filesystem::directory_iterator(dir, ec); !ec && it != std::filesystem::directory_iterator();
-       it.increment(ec))
-    if (it->path().filename().string().rfind(stale_prefix, 0) == 0) stale.push_back(it->path());
-  for (const auto& p : stale) std::filesystem::remove(p, ec);
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::string prefix = ".";  // appended, not "." + name + ...: GCC 12 warns falsely (-Wrestrict) on that
+  prefix += path.filename().string();
+  prefix += ".tmp-";
+  std::vector<fs::path> removable;
+  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    // Another run's temporary is its checkpoint being written: it is left alone.
+    const TemporaryOwner owner = temporary_owner(name);
+    if (owner == TemporaryOwner::ThisProcess || owner == TemporaryOwner::Gone) removable.push_back(it->path());
+  }
+  for (const auto& p : removable) fs::remove(p, ec);
 }
 
 std::string fingerprint_difference(const std::string& saved, const std::string& now) {

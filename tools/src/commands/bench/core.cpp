@@ -32,6 +32,7 @@
 #include "syncseg/tools/commands/commands.hpp"
 #include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/run/folder_lock.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -348,6 +349,7 @@ void run_bench_core(BenchFlags flags, const Invocation& invocation) {
   check(flags.periods_opt, double(flags.periods), 1, 1e9);
   check(flags.repeats_opt, double(flags.repeats), 1, 1000);
   check(flags.min_seconds_opt, flags.min_seconds, 0, 100);
+  const auto lock = lock_folder_of(flags.csv, "--csv");  // one run per folder, before any output
 
   const double steps = double(contact_cases().size() * 4 + engine_cases().size());
   Progress progress("bench core", steps, "measurements", ProgressOptions{.quiet = flags.quiet});

@@ -42,6 +42,7 @@
 #include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/run/folder_lock.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -408,6 +409,7 @@ void run_bench_edmd(BenchEdmdFlags flags, const Invocation& invocation) {
     throw InputError(fmt::format("--events: {} is out of range: allowed [0, 1e10]", format_number(flags.events)));
   if (!(flags.warmup_bilayer > 0 && flags.warmup_bilayer <= 1e4) || !(flags.warmup_cube > 0 && flags.warmup_cube <= 1e4))
     throw InputError("--warmup-bilayer, --warmup-cube: out of range: allowed (0, 1e4] time units");
+  const auto lock = lock_folder_of(flags.csv, "--csv");  // one run per folder, before any output
 
   // Work in "events", roughly: each case costs ~ N x (warm-up) + 2 x (1 + repeats) x segment.
   std::vector<std::pair<std::string, std::int64_t>> cases;

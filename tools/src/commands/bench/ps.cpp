@@ -36,6 +36,7 @@
 #include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/io/run_info.hpp"
 #include "syncseg/tools/scene/ps_scene.hpp"
+#include "syncseg/tools/run/folder_lock.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -303,6 +304,7 @@ void write_csv(const BenchPsFlags& flags, const Invocation& invocation, const st
 
 void run_bench_ps(BenchPsFlags flags, const Invocation& invocation) {
   check_flags(flags);
+  const auto lock = lock_folder_of(flags.csv, "--csv");  // one run per folder, before any output
   const ps::OrbitParams paper;  // H = 0.5, f = 50, g = 980
   const std::vector<ps::SpeciesSpec> species = {{"A", 0.5}, {"B", 0.8}};
 

@@ -21,6 +21,7 @@
 #include "syncseg/tools/cli/errors.hpp"
 
 #include "syncseg/tools/cli/progress.hpp"
+#include "syncseg/tools/cli/signals.hpp"
 #include "syncseg/tools/cli/text.hpp"
 #include "syncseg/tools/commands/commands.hpp"
 #include "syncseg/tools/commands/simulate/outputs.hpp"
@@ -29,6 +30,7 @@
 #include "syncseg/tools/io/xyz.hpp"
 #include "syncseg/tools/observers/observers.hpp"
 #include "syncseg/tools/run/checkpoint.hpp"
+#include "syncseg/tools/run/folder_lock.hpp"
 #include "syncseg/tools/run/simulate_run.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
 #include "syncseg/tools/scene/simulate_scene.hpp"
@@ -147,6 +149,22 @@ void check_invariants(const SimulateScene& scene, SimulateState& state, const ed
 // A tick of the progress line: about 200 per run, on a fixed grid of simulated time.
 double progress_tick(const SimulateScene& scene) { return scene.t_end / 200.0; }
 
+// On SIGTERM, SIGINT or SIGHUP (seen at the next event-budget pause or chunk end): a
+// checkpoint of the state reached, as it is (not synchronised: a checkpoint holds every
+// pending event, and the resumed run goes on exactly as this one would have), then exit 75.
+[[noreturn]] void interrupted(int signal, const SimulateScene& scene, const SceneObservers& observers,
+                              const SimulateState& state, const edmd::Simulation& sim, double wall_seconds) {
+  std::string where = fmt::format("run {} of {} at t = {}", state.run + 1, scene.runs, format_number(sim.time()));
+  if (!scene.write_checkpoints)
+    throw InterruptedError(fmt::format("interrupted by {} in {}: no checkpoint (run.checkpoints = false); nothing to "
+                                       "resume",
+                                       signal_name(signal), where));
+  write_checkpoint_file(scene.checkpoint, CheckpointKind::Simulate,
+                        checkpoint_payload(scene, observers, state, &sim, wall_seconds));
+  throw InterruptedError(fmt::format("interrupted by {} in {}: checkpoint written to {}; resume with --resume",
+                                     signal_name(signal), where, scene.checkpoint.string()));
+}
+
 RunTotals run_all(const SimulateScene& scene, SceneObservers& observers, SimulateState& state,
                   std::optional<std::string> simulation_blob, bool quiet) {
   RunTotals totals;
@@ -182,8 +200,13 @@ RunTotals run_all(const SimulateScene& scene, SceneObservers& observers, Simulat
     const double tick = progress_tick(scene);
     std::uint64_t next_tick = std::uint64_t(std::floor(sim.time() / tick)) + 1;
     bool checked_at_end = false;
+    const auto stop_if_signalled = [&] {
+      if (const int signal = stop_signal(); signal != 0)
+        interrupted(signal, scene, observers, state, sim, state.wall_before + elapsed());
+    };
     while (true) {
       if (sim.time() >= scene.t_end) break;
+      stop_if_signalled();
       // A checkpoint, check or tick within a rounding of t_end is at t_end: a sample due at
       // t_end is then taken at t_end itself, not an ulp before (k * (t_end / n) can come out
       // short). (No checkpoint is synchronised at t_end either way.)
@@ -193,8 +216,10 @@ RunTotals run_all(const SimulateScene& scene, SceneObservers& observers, Simulat
       const double t_tick = on_grid(double(next_tick) * tick);
       const double target = std::min({scene.t_end, t_checkpoint, t_check, t_tick});
       edmd::RunStatus status;
-      while ((status = sim.run_until(target, kEventsBetweenProgress)) == edmd::RunStatus::Paused)
+      while ((status = sim.run_until(target, kEventsBetweenProgress)) == edmd::RunStatus::Paused) {
+        stop_if_signalled();
         progress.update(state.run * periods_per_run + sim.time() / period);
+      }
       if (status != edmd::RunStatus::Completed)
         throw RunError(fmt::format("run {} stopped at t = {}: {}", state.run + 1, format_number(sim.time()),
                                    sim.report()));
@@ -322,6 +347,11 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
       }
   }
 
+  // Before anything is written: one run per folder (its outputs and its checkpoint's).
+  const std::vector<FolderLock> locks = lock_folders({{scene.output_dir, "output.dir", "--out"},
+                                                      {scene.checkpoint.parent_path(), "run.checkpoint", ""}});
+  const StopSignals stop_signals;  // SIGTERM, SIGINT, SIGHUP: a checkpoint, then exit 75
+
   SimulateState state;
   std::optional<std::string> simulation_blob;
   if (flags.resume) {
@@ -344,7 +374,9 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
 
   std::error_code ec;
   const bool keep = scene.keep_checkpoint;
-  if (!keep) fs::remove(scene.checkpoint, ec);
+  // Only a checkpoint of this run's (written, or resumed from): with run.checkpoints = false
+  // one found there is another run's.
+  if (!keep && (scene.write_checkpoints || flags.resume)) fs::remove(scene.checkpoint, ec);
   remove_checkpoint_temporaries(scene.checkpoint);
   print_summary(scene, observers, state, totals);
   print_written(written, batch);

@@ -8,7 +8,10 @@ namespace syncseg::tools {
 enum class ExitCode : int {
   Ok = 0,
   RunFailed = 1,  ///< the input was fine but the run could not complete (I/O, engine failure)
-  BadInput = 2    ///< a scene, a flag or the environment was wrong: nothing was run or written
+  BadInput = 2,   ///< a scene, a flag or the environment was wrong: nothing was run or written
+  /// Stopped by SIGTERM, SIGINT or SIGHUP with a checkpoint written (EX_TEMPFAIL, "try
+  /// again"): a job script requeues with --resume.
+  Interrupted = 75
 };
 
 /// Bad input: the message is one complete line, starting with where the input came from
@@ -21,6 +24,14 @@ class InputError : public std::runtime_error {
 /// A run that started and could not finish (an output could not be written, the engine
 /// reported a failure, gnuplot failed). Outputs of a failed run are never left behind.
 class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A run stopped by a signal at a checkpoint (exit 75, ExitCode::Interrupted): the message
+/// is one line ("interrupted by SIGTERM: checkpoint written to ...; resume with --resume").
+/// No outputs are written.
+class InterruptedError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

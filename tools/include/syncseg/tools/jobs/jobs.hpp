@@ -13,6 +13,9 @@
 // - The first exception (from a job or from finished) stops handing out jobs and raises
 //   `stop`, which long jobs poll to abandon early; it is rethrown once every thread has
 //   ended. A job that sees `stop` returns without a result: finished is not called for it.
+// - An interrupt from outside (a signal, ThreadJobsOptions::interrupt) stops handing out
+//   jobs too, and JobContext::stopping() says so to the jobs under way; run() then returns
+//   normally once they have ended, and the caller tells from its results what was not done.
 
 #include <atomic>
 #include <cstddef>
@@ -29,6 +32,11 @@ using JobLock = std::lock_guard<std::mutex>;
 struct JobContext {
   const std::atomic<bool>& stop;  ///< raised when another job failed: abandon and return
   std::mutex& shared;             ///< held by finished(); take it (JobLock) for shared state
+  const std::atomic<int>* interrupt = nullptr;  ///< non-zero: stop from outside (a signal)
+  /// What a long job polls: another job failed, or the run is interrupted.
+  bool stopping() const noexcept {
+    return stop.load(std::memory_order_relaxed) || (interrupt && interrupt->load(std::memory_order_relaxed) != 0);
+  }
 };
 
 /// Runs job(i, context) for i in [0, count); returns normally (all done) or rethrows the
@@ -47,6 +55,9 @@ struct ThreadJobsOptions {
   /// Threads at most (0: one per core); never more than there are jobs.
   std::int64_t threads = 0;
   std::string flag = "--jobs";  ///< the flag that set `threads`, for messages
+  /// Non-zero when set from outside (e.g. cli/signals.hpp's stop_signal_flag()): no job is
+  /// started after that, and the jobs under way see JobContext::stopping(). Null: none.
+  const std::atomic<int>* interrupt = nullptr;
   static constexpr std::int64_t kMaxThreads = 256;
   /// Throws InputError naming `flag` unless 0 <= threads <= kMaxThreads.
   void validate() const;

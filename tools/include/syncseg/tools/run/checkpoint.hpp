@@ -52,7 +52,8 @@ std::string fingerprint_difference(const std::string& saved, const std::string& 
 /// InputError when it is another subcommand's, which is not replaced.
 void note_checkpoint_replaced(const std::filesystem::path& path, CheckpointKind kind, std::string_view resume_hint);
 
-/// Remove the temporaries of checkpoints at `path` that a killed process was writing.
+/// Remove the temporaries of checkpoints at `path` that this process or a killed one was
+/// writing (".checkpoint.bin.tmp-<pid>"); those of a process still running are its own.
 void remove_checkpoint_temporaries(const std::filesystem::path& path) noexcept;
 
 /// The payload of a checkpoint of `kind` written by write_checkpoint_file. Throws
