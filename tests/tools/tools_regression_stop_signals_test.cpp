@@ -33,27 +33,42 @@ namespace {
 // A slow CI machine may take this long to reach the point a test waits for.
 constexpr auto kPatience = std::chrono::seconds(120);
 
-// About two seconds of run, with no periodic checkpoint before its end (the interval is
-// t_end): a checkpoint found after the signal is the one the signal made, mid-chunk. Every
-// observer (--observe, with --no-figures) has its state in it.
+// About a second of run, with a checkpoint every 0.3 time units (t_end / 20). Every
+// observer (--observe, with --no-figures) has its state in the checkpoints.
 const char* kRunScene = "name = \"run\"\n[system]\nbeads = 900\nbox = 36\nseed = 5\n"
-                        "[run]\nt_end = 12\ncheckpoint_interval = 12\n[output]\ndir = \"results\"\n";
+                        "[run]\nt_end = 6\n[output]\ndir = \"results\"\n";
 const std::vector<std::string> kRunArgs = {"simulate", "run.toml", "--no-figures", "--observe",
                                            "snapshots,collision_angles,plate_phases,segregation"};
+// The same with no periodic checkpoint before the end (the interval is t_end).
+const char* kNoCheckpointScene = "name = \"run\"\n[system]\nbeads = 900\nbox = 36\nseed = 5\n"
+                                 "[run]\nt_end = 6\ncheckpoint_interval = 6\n[output]\ndir = \"results\"\n";
 
 // 64 beads, six runs of about a fifth of a second each on one thread.
 const char* kSweepScene = "name = \"sweep\"\n[system]\nbeads = 64\nbox = 8\n[verdict]\nrelabellings = 19\ntile = 2\n"
                           "[output]\ndir = \"results\"\n";
 
-// The progress line (on stderr, plain when not a terminal) shows the run is under way.
-bool progress_shown(const Spawned& run) { return run.err().find("% (") != std::string::npos; }
-
-// `simulate` of kRunScene started in `ws`, and under way.
-std::unique_ptr<Spawned> simulate_under_way(const Workspace& ws) {
-  ws.write("run.toml", kRunScene);
+// `simulate` of `scene` started in `ws`, and under way: `ready` (a file in its folder)
+// has appeared.
+std::unique_ptr<Spawned> simulate_until(const Workspace& ws, const char* scene, const char* ready) {
+  ws.write("run.toml", scene);
   auto run = std::make_unique<Spawned>(ws.dir(), "run", kRunArgs);
-  REQUIRE(run->wait_until([&] { return progress_shown(*run); }, kPatience));
+  REQUIRE(run->wait_until([&] { return fs::exists(ws.dir() / "results" / ready); }, kPatience));
   return run;
+}
+
+// `--resume` in `ws` ends with the outputs of the uninterrupted run in `reference`: the same
+// text, so the same doubles, bit for bit.
+void resume_as(const Workspace& ws, const Workspace& reference) {
+  const auto resumed = ws.run(syncseg::tools::join(kRunArgs, " ") + " -q --resume");
+  INFO(resumed.err);
+  REQUIRE(resumed.status == 0);
+  for (const char* name : {"final.xyz", "snapshots.xyz", "events.csv", "collision_angles.csv", "plate_phases.csv",
+                           "segregation.csv", "segregation_runs.csv", "mobility.csv"}) {
+    INFO(name);
+    const std::string a = without_run_lines(read_all(reference.dir() / "results" / name));
+    CHECK(a.size() > 100);
+    CHECK(a == without_run_lines(read_all(ws.dir() / "results" / name)));
+  }
 }
 
 bool no_outputs(const fs::path& dir) {
@@ -73,7 +88,9 @@ TEST_CASE("regression: SIGTERM stops simulate with a checkpoint and exit 75, and
   REQUIRE(ref.status == 0);
 
   const Workspace ws("signal_simulate");
-  const auto under_way = simulate_under_way(ws);
+  // Signalled between two checkpoints (the first is written, the second not yet): the state
+  // is saved as it is, mid-chunk, and the resumed run must go on exactly from there.
+  const auto under_way = simulate_until(ws, kRunScene, "checkpoint.bin");
   Spawned& run = *under_way;
   run.signal(SIGTERM);
   INFO(run.err());
@@ -83,34 +100,32 @@ TEST_CASE("regression: SIGTERM stops simulate with a checkpoint and exit 75, and
   REQUIRE(fs::exists(ws.dir() / "results" / "checkpoint.bin"));
   CHECK(no_outputs(ws.dir() / "results"));  // nor a lock or a temporary left
 
-  const auto resumed = ws.run(syncseg::tools::join(kRunArgs, " ") + " -q --resume");
-  INFO(resumed.err);
-  REQUIRE(resumed.status == 0);
-  for (const char* name : {"final.xyz", "snapshots.xyz", "events.csv", "collision_angles.csv", "plate_phases.csv",
-                           "segregation.csv", "segregation_runs.csv", "mobility.csv"}) {
-    INFO(name);
-    const std::string a = without_run_lines(read_all(reference.dir() / "results" / name));
-    CHECK(a.size() > 100);
-    CHECK(a == without_run_lines(read_all(ws.dir() / "results" / name)));
-  }
+  resume_as(ws, reference);
 }
 
-TEST_CASE("regression: SIGINT and SIGHUP stop simulate like SIGTERM", "[tools][cli]") {
+TEST_CASE("regression: SIGINT and SIGHUP stop simulate like SIGTERM, also before its first checkpoint", "[tools][cli]") {
+  const Workspace reference("signal_no_checkpoint_reference");
+  reference.write("run.toml", kNoCheckpointScene);
+  const auto ref = reference.run(syncseg::tools::join(kRunArgs, " ") + " -q");
+  INFO(ref.err);
+  REQUIRE(ref.status == 0);
   for (const auto& [signal, name] : {std::pair{SIGINT, "SIGINT"}, std::pair{SIGHUP, "SIGHUP"}}) {
     const Workspace ws(std::string("signal_") + name);
-    const auto under_way = simulate_under_way(ws);
+    // As soon as it holds its folder (its signal handlers are in place by then).
+    const auto under_way = simulate_until(ws, kNoCheckpointScene, ".syncseg-lock");
     Spawned& run = *under_way;
     run.signal(signal);
     INFO(run.err());
     CHECK(run.exit_status() == 75);
     CHECK_THAT(run.err(), Contains(std::string("interrupted by ") + name));
-    CHECK(fs::exists(ws.dir() / "results" / "checkpoint.bin"));
+    REQUIRE(fs::exists(ws.dir() / "results" / "checkpoint.bin"));
+    resume_as(ws, reference);
   }
 }
 
 TEST_CASE("regression: a second signal ends simulate at once", "[tools][cli]") {
   const Workspace ws("signal_twice");
-  const auto under_way = simulate_under_way(ws);
+  const auto under_way = simulate_until(ws, kRunScene, ".syncseg-lock");
   Spawned& run = *under_way;
   // Two different signals (one signal sent twice may merge into one while pending).
   run.signal(SIGTERM);

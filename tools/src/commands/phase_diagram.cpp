@@ -12,7 +12,8 @@
 // not depend on it (run k of every point uses seed system.seed + k). As runs finish the
 // sweep's checkpoint is rewritten (atomically, at most every 2 s, and at the end); it
 // holds the finished runs keyed by (f, Γ, k), so `--resume` after a kill, or after the
-// grid or the run count was changed, runs only what it does not hold.
+// grid or the run count was changed, runs only what it does not hold. SIGTERM, SIGINT or
+// SIGHUP abandon the runs under way, checkpoint the finished ones and exit 75.
 
 #include <algorithm>
 #include <atomic>
@@ -843,10 +844,12 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   const SceneDocument doc = load_scene(flags.scene, *schema, flags.keys, flags.observe, kOutputs);
   const Sweep sweep = read_sweep(doc, flags);
   const SimulateScene& scene = sweep.scene;
+  // SIGTERM, SIGINT, SIGHUP: a checkpoint, then exit 75. (In force before the lock file is
+  // made, so that a run seen to hold the folder is one a signal stops at a checkpoint.)
+  const StopSignals stop_signals;
   // Before anything is written: one run per folder (its outputs and its checkpoint's).
   const std::vector<FolderLock> locks = lock_folders({{scene.output_dir, "output.dir", "--out"},
                                                       {scene.checkpoint.parent_path(), "run.checkpoint", ""}});
-  const StopSignals stop_signals;  // SIGTERM, SIGINT, SIGHUP: a checkpoint, then exit 75
   for (const auto& note : scene.notes) std::cerr << note << "\n";  // every check has passed
 
   // First (about a second): a bad window search fails before the runs, not after them.

@@ -6,6 +6,9 @@
 // checkpoint time the simulation is synchronised (whether or not the checkpoint is
 // written), so that a run killed at any instant and resumed with --resume ends bit for
 // bit where the uninterrupted run ends. Outputs are written at the end, all or nothing.
+// SIGTERM, SIGINT or SIGHUP stop the run at its next chunk end or event-budget pause with a
+// checkpoint of the state reached and exit 75 (cli/signals.hpp); the output folder is
+// locked for the run's life (run/folder_lock.hpp).
 
 #include <chrono>
 #include <cmath>
@@ -347,10 +350,12 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
       }
   }
 
+  // SIGTERM, SIGINT, SIGHUP: a checkpoint, then exit 75. (In force before the lock file is
+  // made, so that a run seen to hold the folder is one a signal stops at a checkpoint.)
+  const StopSignals stop_signals;
   // Before anything is written: one run per folder (its outputs and its checkpoint's).
   const std::vector<FolderLock> locks = lock_folders({{scene.output_dir, "output.dir", "--out"},
                                                       {scene.checkpoint.parent_path(), "run.checkpoint", ""}});
-  const StopSignals stop_signals;  // SIGTERM, SIGINT, SIGHUP: a checkpoint, then exit 75
 
   SimulateState state;
   std::optional<std::string> simulation_blob;
