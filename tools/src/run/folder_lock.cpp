@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -82,7 +83,14 @@ void FolderLock::acquire(const std::string& key, const std::string& flag) {
       const int cause = errno;
       const pid_t holder = holder_of(fd);
       ::close(fd);
-      if (cause != EWOULDBLOCK) throw RunError(fmt::format("cannot lock {}: {}", file.string(), std::strerror(cause)));
+      if (cause != EWOULDBLOCK) {
+        // A file system without flock (some network mounts): the run goes on unguarded, and says so.
+        std::error_code ec;
+        if (fs::file_size(file, ec) == 0 && !ec) fs::remove(file, ec);
+        std::cerr << fmt::format("note: cannot lock {} ({}): another run writing to this folder would not be noticed\n",
+                                 directory_.string(), std::strerror(cause));
+        return;
+      }
       throw InputError(fmt::format(
           "{} = {}: the folder is in use by another syncseg run, {}; allowed: a folder no other run is writing to "
           "(wait for that run to end, or give this run another {})",

@@ -193,7 +193,7 @@ class Simulation {
   /// Overlaps, plate penetrations, and a full re-prediction compared with the queue.
   InvariantReport check_invariants(double tolerance = 1e-9) const;
 
-  /// Binary checkpoint of the whole state (call after synchronise()).
+  /// Binary checkpoint of the whole state, between any two events (load() rebuilds the queue).
   void save(std::ostream& out) const;
   /// Restore a checkpoint written by save() with the same parameters.
   void load(std::istream& in);

@@ -22,7 +22,8 @@ class FolderLock {
   /// still empty). `key` (and `flag`, if any) name where the folder came from, for the
   /// refusal: "output.dir", "--out". Throws InputError when another process (or another
   /// FolderLock of this one) holds it, naming the folder, that process and what to do;
-  /// RunError when the folder cannot be created or the lock file not opened.
+  /// RunError when the folder cannot be created or the lock file not opened. Where the file
+  /// system has no flock (some network mounts): a note on stderr, and no lock.
   FolderLock(std::filesystem::path directory, const std::string& key, const std::string& flag = "");
   ~FolderLock();
   FolderLock(FolderLock&& other) noexcept;
