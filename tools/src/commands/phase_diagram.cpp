@@ -727,11 +727,11 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& result
   if (failure) std::rethrow_exception(failure);
   if (signal != 0)
     throw InterruptedError(fmt::format(
-        "interrupted by {}: {}; {} of the {} runs to do finished, {} still to run; resume with --resume",
-        signal_name(signal),
+        "interrupted by {}: {}; {} of the {} runs to do finished, {} still to run; {}", signal_name(signal),
         scene.write_checkpoints ? "checkpoint written to " + scene.checkpoint.string()
                                 : "no checkpoint (run.checkpoints = false)",
-        todo.size() - abandoned, todo.size(), abandoned));
+        todo.size() - abandoned, todo.size(), abandoned,
+        scene.write_checkpoints ? "resume with --resume" : "nothing to resume"));
   out.wall = std::chrono::duration<double>(Clock::now() - t0).count();
   out.threads = jobs.parallelism();
   return out;
