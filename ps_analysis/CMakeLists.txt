@@ -7,7 +7,8 @@ add_library(syncseg_ps_analysis
   src/closed_forms.cpp
   src/basin.cpp
   src/window_map.cpp
-  src/phase_histogram.cpp)
+  src/phase_histogram.cpp
+  src/precise_reference.cpp)
 add_library(syncseg::ps_analysis ALIAS syncseg_ps_analysis)
 set_target_properties(syncseg_ps_analysis PROPERTIES EXPORT_NAME ps_analysis OUTPUT_NAME syncseg_ps_analysis
                       POSITION_INDEPENDENT_CODE ON)

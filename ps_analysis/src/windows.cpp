@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <Eigen/QR>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
 #include <functional>
@@ -31,6 +32,12 @@ constexpr double kSymmetricExclusion = 1e-8;
 constexpr double kTurningProbe = 1e-7;
 // Where a cell is split instead of its midpoint when the midpoint is a singular point.
 constexpr double kOffCentreSplit = 0.375;
+// The rounding of Γ and of the indicators near an end is estimated from this many samples on
+// each side (evaluation_error); its scatter is scaled by kNoiseSafety, because a few samples'
+// largest deviation falls short of the noise's range (measured: the factor 2 bounds the true
+// error in every one of the precise reference's cases, tests/ps_analysis/window_reference_test.cpp).
+constexpr int kNoiseSamples = 4;
+constexpr double kNoiseSafety = 2.0;
 // At g > 0 the pole of Γ(T1) at T1 = T/2 is always sampled, with geometric samples
 // T/2 ± T·2^-k towards it, k in [first, last]: from about the grid's spacing down to the
 // resolution of the parameter (ulp(1/2) = 2^-53). The fold at the window's low end sits at
@@ -212,6 +219,10 @@ class Scanner {
     }
     // Never below the rounding of Γ itself (at a fold Γ is flat across the bracket).
     end.error = std::max(end.error, 4.0 * std::numeric_limits<double>::epsilon() * end.gamma);
+    // The bracket's width does not see the rounding of Γ(p) and of the indicator, which the
+    // precise reference measured at up to ~5e-15 relative (M(T1) loses digits towards the
+    // pole): add it.
+    if (at.regular && which != kLow && which != kHigh) end.error += evaluation_error(curve, at, which);
     end.kind = which < 0 ? curve.irregular_kind : kind_of(which);
     if (end.kind == BoundaryKind::Fold) {
       const double h = kTurningProbe * (curve.hi - curve.lo);
@@ -225,6 +236,48 @@ class Scanner {
   }
 
  private:
+  // The rounding error of an end at `at` that the bracket does not see: the scatter of Γ
+  // about a quadratic over 2·kNoiseSamples + 1 neighbouring parameters a few ulps apart (Γ's own
+  // rounding), and the scatter of the indicator that defines the end, turned into Γ
+  // through the slopes of both (the root's position moves by noise/slope). Safety factor
+  // kNoiseSafety: the largest scatter of a few samples underestimates the noise's range.
+  double evaluation_error(const Curve& curve, const Sample& at, int which) const {
+    const double h = std::max(curve.tolerance, 4.0 * (std::nextafter(std::abs(at.p), INFINITY) - std::abs(at.p)));
+    std::vector<double> j_of, gamma_of, ind_of;
+    for (int j = -kNoiseSamples; j <= kNoiseSamples; ++j) {
+      const Sample s = j == 0 ? at : sample(curve, at.p + j * h);
+      if (!s.regular) continue;
+      j_of.push_back(j);
+      gamma_of.push_back(s.orbit.gamma - at.orbit.gamma);
+      ind_of.push_back(which >= 0 ? s.ind[which] : 0.0);
+    }
+    if (j_of.size() < 5) return 0.0;
+    const double gamma_noise = quadratic_scatter(j_of, gamma_of);
+    double position_noise = 0.0;
+    if (which >= 0 && which != kSolver) {
+      const double H = kTurningProbe * (curve.hi - curve.lo);
+      const Sample left = sample(curve, at.p - H), right = sample(curve, at.p + H);
+      if (left.regular && right.regular) {
+        const double ind_slope = std::abs(right.ind[which] - left.ind[which]);
+        const double gamma_slope = std::abs(right.orbit.gamma - left.orbit.gamma);
+        if (ind_slope > 0.0) position_noise = gamma_slope * quadratic_scatter(j_of, ind_of) / ind_slope;
+      }
+    }
+    return kNoiseSafety * (gamma_noise + position_noise);
+  }
+
+  // The largest deviation of y from its least-squares quadratic in x.
+  static double quadratic_scatter(const std::vector<double>& x, const std::vector<double>& y) {
+    Eigen::MatrixXd A(x.size(), 3);
+    Eigen::VectorXd b(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      A.row(Eigen::Index(i)) << 1.0, x[i], x[i] * x[i];
+      b(Eigen::Index(i)) = y[i];
+    }
+    const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
+    return (A * c - b).cwiseAbs().maxCoeff();
+  }
+
   void refine(const Curve& curve, const Sample& a, const Sample& b, std::vector<Sample>& out, int depth) const {
     if (depth >= kMaxRefineDepth || !a.regular || !b.regular) return;
     const double g_top = options_.gamma_high;

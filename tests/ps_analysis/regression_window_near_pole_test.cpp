@@ -25,8 +25,9 @@ using namespace syncseg::ps;
 namespace {
 
 // Γ_min(exact)/Γ_min(closed) - 1 is O((g/Γω²)²) (< 1e-20 at f >= 1e7, ε = 0.5) and Γ is flat
-// at the fold, so only the family's round-off remains: a few ulps, allowed 1e-12.
-constexpr double kFoldVsClosedForm = 1e-12;
+// at the fold, so only the family's round-off remains: the README's closed-form claim,
+// <= 8e-16 relative (measured 2.2e-16 here), with margin 2.
+constexpr double kFoldVsClosedForm = 2 * 8e-16;
 // At ε = 0.9999 the fold stays at the closed form within ~1.5e-7 relative (measured at
 // f = 1000, where g/Γω² = 3 is not small); allowed 1e-6 between frequencies.
 constexpr double kFoldAcrossFrequencies = 1e-6;

@@ -146,9 +146,13 @@ TEST_CASE("window_map over H and g sets the axis parameter", "[window_map]") {
   const WindowMap by_g = window_map(base, a, MapAxis::Gravity, {0.0, 980.0});
   REQUIRE(by_g.points.size() == 2);
   CHECK(by_g.points[0].params.gravity == 0.0);
-  // At g = 0 the map's window is the closed form (windows_test checks this to 1e-12).
-  CHECK(by_g.points[0].species[0].stable->low.gamma == Approx(by_g.points[0].species[0].closed.gamma_min).epsilon(1e-12));
-  CHECK(by_g.points[0].species[0].stable->high.gamma == Approx(by_g.points[0].species[0].closed.gamma_max).epsilon(1e-12));
+  // At g = 0 the map's window is the closed form, to round-off: README, <= 8e-16 relative
+  // (windows_test holds it on 18 cases), with the same margin 2.
+  constexpr double kClosedFormTol = 2 * 8e-16;
+  CHECK(by_g.points[0].species[0].stable->low.gamma ==
+        Approx(by_g.points[0].species[0].closed.gamma_min).epsilon(kClosedFormTol));
+  CHECK(by_g.points[0].species[0].stable->high.gamma ==
+        Approx(by_g.points[0].species[0].closed.gamma_max).epsilon(kClosedFormTol));
 }
 
 TEST_CASE("window_map rejects an empty species list and bad options", "[window_map][errors]") {

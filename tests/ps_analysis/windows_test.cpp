@@ -21,10 +21,17 @@ using namespace syncseg::ps;
 
 namespace {
 
-// Window ends are roots of their conditions to 1e-15 T in the family parameter; at g = 0
-// the symmetric orbits are solved in closed form, so the ends agree with the paper's
-// formulas to a few ulps. 1e-12 relative is the brief's bar.
-constexpr double kClosedFormTol = 1e-12;
+// The READMEs' claims, each held with kClaimMargin (a claim is the largest of a sample of
+// cases; a case nearby may land a little beyond it):
+// at g = 0 the stable window's ends are the closed forms to round-off, <= 8e-16 relative
+// (measured 7.8e-16 over the 18 cases below, the closed forms' own rounding included);
+constexpr double kClaimedClosedForm = 8e-16;
+// every end reports an achieved error <= 1e-14 relative at these parameters (ε = 0.5, 0.8,
+// f = 50-800; measured 6.4e-15), and that error bounds its true one
+// (window_reference_test holds that against the precise reference).
+constexpr double kClaimedReportedError = 1e-14;
+constexpr double kClaimMargin = 2.0;
+constexpr double kClosedFormTol = kClaimMargin * kClaimedClosedForm;
 // A multiplier at a window end, recomputed from the end's orbit: λ - (±1) is linear in the
 // family parameter, which is bracketed to 1e-15 T; the slope dλ/d(T1/T) is at most ~1e5
 // near the pole of Γ(T1), so 1e-8 leaves margin.
@@ -68,7 +75,7 @@ double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) 
 void check_end(const OrbitParams& p, const WindowEnd& end, double target) {
   INFO("end: " << end.describe() << "\n  " << end.orbit.report());
   REQUIRE(std::isfinite(end.gamma));
-  CHECK(end.error <= 1e-12 * end.gamma);
+  CHECK(end.error <= kClaimMargin * kClaimedReportedError * end.gamma);
   CHECK(end.orbit.gamma == end.gamma);
   const Orbit o = complete_orbit(p, end.orbit.gamma, end.orbit.phi1, end.orbit.T1);
   const Eigen::Vector3d r = orbit_residuals(p, o.gamma, o.V, o.phi1, o.T1);
@@ -126,7 +133,11 @@ TEST_CASE("g = 0: the exact windows are the closed forms, fold below and pitchfo
         CHECK(r.unique[0].low.gamma == r.stable->low.gamma);
         CHECK(std::abs(r.unique[0].high.gamma - gmax) <= r.unique[0].high.error + 1e-14 * gmax);
         CHECK(r.unique[0].high.kind == BoundaryKind::Pitchfork);
-        CHECK(r.max_error <= 1e-7 * gmax);
+        CHECK(r.max_error <= kClaimMargin * kClaimedReportedError * gmax);
+        // The stable ends are within their reported error of the closed forms (but for the
+        // closed forms' own rounding, a few ulps).
+        CHECK(std::abs(r.stable->low.gamma - gmin) <= r.stable->low.error + 4 * test::kRound * gmin);
+        CHECK(std::abs(r.stable->high.gamma - gmax) <= r.stable->high.error + 4 * test::kRound * gmax);
       }
 }
 
@@ -179,7 +190,7 @@ TEST_CASE("every window end satisfies its defining condition, recomputed indepen
     check_end(p, r.stable->high, -1.0);
     for (const auto& u : r.unique)
       if (u.high.kind == BoundaryKind::OtherBranchFold) check_end(p, u.high, +1.0);  // the other branch's fold
-    CHECK(r.max_error <= 1e-12);
+    CHECK(r.max_error <= kClaimMargin * kClaimedReportedError * WindowOptions{}.gamma_high);
 
     // The solver sees the fold: no orbit just below Γ_min, a stable one just above it.
     const double gl = r.stable->low.gamma;

@@ -1,0 +1,146 @@
+// The double-precision solver against the precise reference (precise_reference.hpp, 50
+// digits, an independent route): every period-1 orbit of all_orbits and every window end
+// of find_windows (stable and unique period-1 levels; every kind that ends them: fold,
+// period doubling, grazing, the other branch's fold) on random parameter points over
+// ε in (0.05, 0.95), H in (0.1, 2), f in (20, 150), g = 980. Each is held to the accuracy
+// the READMEs state, and each end's reported error must bound its true error.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "syncseg/core/random.hpp"
+#include "syncseg/ps_analysis/orbit_solver.hpp"
+#include "syncseg/ps_analysis/precise_reference.hpp"
+#include "syncseg/ps_analysis/windows.hpp"
+
+using namespace syncseg;
+using namespace syncseg::ps;
+
+namespace {
+
+// README ("Measured figures", ps_analysis/README.md §3): window ends are within their
+// reported error, and within 3.5e-14 relative (the largest of 788 ends over 200 random
+// points; median 2.2e-16; the large ones at ε > 0.9, where M(T1) loses ~log10(1/(1−ε))
+// digits). A fresh draw may land a little beyond the sample's largest: margin 2.
+constexpr double kClaimedEndAccuracy = 3.5e-14;
+constexpr double kEndMargin = 2.0;
+// The reported error bounds the true one with no factor: the precise reference measured
+// |true error| / reported error <= 0.84 over those 788 ends.
+constexpr double kReportedErrorFactor = 1.0;
+// ps_analysis/README.md §1: all_orbits' orbits agree with the reference to 2e-14 in φ1,
+// in V / (Γω + gT) and in T1 / T (largest over 172 orbits of 60 random points), and their
+// multipliers' trace to 2e-13 relative to 1 + |tr D| (D's elements reach 1e4 on unstable
+// orbits). Margin 2, as for the ends.
+constexpr double kClaimedOrbitAccuracy = 2e-14;
+constexpr double kClaimedTraceAccuracy = 2e-13;
+constexpr double kOrbitMargin = 2.0;
+// The reference's own error estimate must be far below what it checks.
+constexpr double kReferenceError = 1e-40;
+
+OrbitParams random_point(std::mt19937_64& rng) {
+  OrbitParams p;
+  p.restitution = core::uniform(rng, 0.05, 0.95);
+  p.room = core::uniform(rng, 0.1, 2.0);
+  p.frequency = core::uniform(rng, 20.0, 150.0);
+  return p;
+}
+
+struct EndStatistics {
+  int ends = 0;
+  double worst_relative = 0.0;      // |Γ − reference| / Γ
+  double worst_error_ratio = 0.0;   // |Γ − reference| / reported error
+};
+
+// Every end of both levels against the reference (range ends are not boundary conditions).
+void check_ends(const OrbitParams& p, EndStatistics& stats) {
+  WindowOptions options;
+  options.gamma_high = 10.0;  // no window is clipped at H <= 2
+  const WindowReport r = find_windows(p, options);
+  if (!r.stable) return;
+  std::vector<WindowEnd> ends{r.stable->low, r.stable->high};
+  for (const auto& u : r.unique) ends.insert(ends.end(), {u.low, u.high});
+  for (const WindowEnd& e : ends) {
+    if (e.kind == BoundaryKind::RangeEnd || e.kind == BoundaryKind::None) continue;
+    const PreciseWindowEnd ref = precise_window_end(p, e.kind, e.orbit);
+    INFO("eps " << p.restitution << " H " << p.room << " f " << p.frequency << "\n  " << e.describe()
+                << "\n  reference " << ref.gamma_digits);
+    REQUIRE(ref.converged);
+    CHECK(ref.gamma_error <= kReferenceError * ref.gamma);
+    CHECK(ref.orbit.residual <= kReferenceError);
+    // Γ − reference, with the reference's low part: the difference is exact to ~1e-32.
+    const double true_error = std::abs((e.gamma - ref.gamma) - ref.gamma_tail);
+    CHECK(true_error <= kReportedErrorFactor * e.error);
+    CHECK(true_error <= kEndMargin * kClaimedEndAccuracy * ref.gamma);
+    // The end's orbit is the reference's: the same phase, to the orbits' accuracy.
+    CHECK(std::abs(e.orbit.phi1 - ref.orbit.phi1) <= 1e-6);
+    ++stats.ends;
+    stats.worst_relative = std::max(stats.worst_relative, true_error / ref.gamma);
+    stats.worst_error_ratio = std::max(stats.worst_error_ratio, true_error / e.error);
+  }
+}
+
+void check_ends_of_draws(int draws, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  EndStatistics stats;
+  for (int k = 0; k < draws; ++k) check_ends(random_point(rng), stats);
+  WARN(stats.ends << " window ends: largest relative error " << stats.worst_relative
+                  << ", largest true / reported error " << stats.worst_error_ratio);
+  CHECK(stats.ends >= 3 * draws);
+}
+
+}  // namespace
+
+TEST_CASE("window ends agree with the precise reference within their reported error, on 30 random points",
+          "[windows][precise]") {
+  check_ends_of_draws(30, 7);
+}
+
+TEST_CASE("window ends agree with the precise reference within their reported error, on 200 random points",
+          "[windows][precise][long]") {
+  check_ends_of_draws(200, 8);
+}
+
+TEST_CASE("the paper's windows agree with the precise reference", "[windows][precise]") {
+  // Species A and B (ε = 0.5, 0.8) at H = 0.5, f = 50, g = 980: every end of both levels.
+  EndStatistics stats;
+  for (const double eps : {0.5, 0.8}) {
+    OrbitParams p;
+    p.restitution = eps;
+    check_ends(p, stats);
+  }
+  WARN("paper's parameters: " << stats.ends << " ends, largest relative error " << stats.worst_relative
+                              << ", largest true / reported error " << stats.worst_error_ratio);
+  CHECK(stats.ends == 8);
+}
+
+TEST_CASE("every orbit of all_orbits agrees with the precise reference on 40 random points", "[orbits][precise]") {
+  std::mt19937_64 rng(11);
+  int orbits = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    const OrbitParams p = random_point(rng);
+    const double gamma = core::uniform(rng, 0.01, 1.0);
+    for (const OrbitInfo& o : all_orbits(p, gamma).orbits) {
+      const PreciseOrbit ref = precise_orbit(p, gamma, o.orbit);
+      INFO("eps " << p.restitution << " H " << p.room << " f " << p.frequency << " Gamma " << gamma << "\n  "
+                  << o.orbit.report());
+      REQUIRE(ref.converged);
+      const double v_scale = gamma * p.omega() + p.gravity * p.period();
+      const double d_phi = std::abs(o.orbit.phi1 - ref.phi1);
+      const double d_V = std::abs(o.orbit.V - ref.V) / v_scale;
+      const double d_T1 = std::abs(o.orbit.T1 - ref.T1) / p.period();
+      CHECK(d_phi <= kOrbitMargin * kClaimedOrbitAccuracy);
+      CHECK(d_V <= kOrbitMargin * kClaimedOrbitAccuracy);
+      CHECK(d_T1 <= kOrbitMargin * kClaimedOrbitAccuracy);
+      const double d_trace = std::abs(o.multipliers.trace - ref.multipliers.trace) / (1 + std::abs(ref.multipliers.trace));
+      CHECK(d_trace <= kOrbitMargin * kClaimedTraceAccuracy);
+      CHECK(o.stable() == ref.multipliers.stable());
+      worst = std::max({worst, d_phi, d_V, d_T1});
+      ++orbits;
+    }
+  }
+  WARN(orbits << " orbits: largest difference from the reference " << worst);
+  CHECK(orbits >= 60);
+}
