@@ -19,7 +19,8 @@ TEST_CASE("a window end's reported error bounds its distance from the precise re
     double eps, H, f;
     bool unique_high;  // the unique level's upper end, else the stable level's
   };
-  // Full digits: these are draws of window_reference_test's random points.
+  // Full digits: three of the 200 random points of the survey that found the fault
+  // (std::mt19937_64 seed 7, std::uniform_real_distribution over the same ranges).
   for (const Case& c : {Case{0.82988825984159109, 0.60846159049430815, 100.67300482447075, true},
                         Case{0.90511034115429523, 0.55354754733604794, 144.62228410252487, true},
                         Case{0.94720935655382965, 1.238063784398268, 116.28591608687856, false}}) {

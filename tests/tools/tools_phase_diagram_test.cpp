@@ -30,8 +30,15 @@ using syncseg_test::Workspace;
 
 namespace {
 
-// The paper's windows at f = 50 (unique period-1 level): A 0.0524714-0.2328680, B
-// 0.0178126-0.1912602. So Γ = 0.1 has both in PS, 0.2 only A, 0.25 neither.
+// Regression pins: the paper's windows at f = 50 (unique period-1 level), pinned from the
+// program's output (`syncseg window data/scenes/paper.toml`) on 2026-12-14. The independent
+// check is tools_ps_cli_test's "the pinned window digits are the precise reference's to the
+// printed digits" (its kPinnedUniqueA7, kPinnedUniqueB7: the ends solved in 50 digits).
+// So Γ = 0.1 has both in PS, 0.2 only A, 0.25 neither.
+constexpr double kPinnedUniqueA[2] = {0.0524714, 0.2328680};
+constexpr double kPinnedUniqueB[2] = {0.0178126, 0.1912602};
+static_assert(kPinnedUniqueA[0] < 0.1 && 0.1 < kPinnedUniqueB[1] && kPinnedUniqueB[1] < 0.2 &&
+              0.2 < kPinnedUniqueA[1] && kPinnedUniqueA[1] < 0.25);
 constexpr const char* kPoints = "--frequencies 50 --amplitudes 0.25,0.1,0.2";
 
 // Small and short: the verdicts of such runs mean little, the plumbing is what is tested.

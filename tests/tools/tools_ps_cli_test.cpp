@@ -2,18 +2,21 @@
 // the built `syncseg` program on tiny scenes: exit 0 with the outputs in place and CSV
 // headers in the project's format, `--json` documents that parse, with the numbers of
 // ps::find_windows itself; exit 2 with a one-line message and nothing written for bad
-// input; a range without a window is a message, not an error.
+// input; a range without a window is a message, not an error. The window digits the
+// outputs are checked for are regression pins, each paired with the precise reference.
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
 
 #include "cli_workspace.hpp"
+#include "syncseg/ps_analysis/precise_reference.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
 #include "syncseg/tools/io/json.hpp"
 
@@ -54,6 +57,21 @@ std::size_t data_rows(const std::string& csv) {
   return n > 0 ? n - 1 : 0;  // minus the column row
 }
 
+// Regression pins: the paper's windows (H = 0.5, f = 50, g = 980; species A ε = 0.5, B
+// ε = 0.8) as the program prints them, pinned from the program's output on 2026-12-13
+// (the unique windows to 7 decimals on 2026-12-14, which tools_phase_diagram_test chooses its
+// points by: its kPinnedUniqueA, kPinnedUniqueB). The independent check is the
+// test "the pinned window digits are the precise reference's to the printed digits"
+// below: each end solved as its boundary condition in 50 digits (ps::precise_window_end)
+// and printed the same way.
+constexpr const char* kPinnedStableA = "0.0524713680063 < Γ < 0.246885516758";  // window: %.12g
+constexpr const char* kPinnedUniqueA = "0.0524713680063 < Γ < 0.23286796419";   // (%.12g drops a final 0)
+constexpr const char* kPinnedStableLowA10 = "0.05247136800";                    // windows.csv, 10 digits of 17
+constexpr const char* kPinnedStableLowA11 = "0.052471368006";                   // windows_map.csv, 11 digits
+constexpr const char* kPinnedUniqueA6 = "0.0524714 < Γ < 0.232868";             // fig3: %g
+constexpr const char* kPinnedUniqueA7 = "0.0524714-0.2328680";                  // %.7f, as in the phase-
+constexpr const char* kPinnedUniqueB7 = "0.0178126-0.1912602";                  // diagram test's comment
+
 const char* kTinyWindowScene = R"(name = "tinywin"
 [species.A]
 restitution = 0.5
@@ -83,8 +101,8 @@ TEST_CASE("window: a tiny scene reports the three levels and writes the CSV of t
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("species A (ε = 0.5)"));
   CHECK_THAT(r.out, Contains("species B (ε = 0.8)"));
-  CHECK_THAT(r.out, Contains("stable             0.0524713680063 < Γ < 0.246885516758"));
-  CHECK_THAT(r.out, Contains("unique period-1    0.0524713680063 < Γ < 0.23286796419"));
+  CHECK_THAT(r.out, Contains(std::string("stable             ") + kPinnedStableA));
+  CHECK_THAT(r.out, Contains(std::string("unique period-1    ") + kPinnedUniqueA));
   CHECK_THAT(r.out, Contains("unique attractor"));
   CHECK_THAT(r.out, Contains("(± 0.05: bisected basin check)"));
   CHECK_THAT(r.out, Contains("closed forms (the g = 0 limit"));
@@ -99,7 +117,7 @@ TEST_CASE("window: a tiny scene reports the three levels and writes the CSV of t
   CHECK_THAT(csv, Contains("\nspecies,restitution,level,interval,end,gamma,error,kind,gamma_omega2_over_g,phi1,phi2,V,"
                            "V_top,T1,T2,lambda1_re,lambda1_im,lambda2_re,lambda2_im,max_modulus,condition1,condition2,"
                            "recovery_time\n"));
-  CHECK_THAT(csv, Contains("\nA,0.5,stable,0,low,0.05247136800"));
+  CHECK_THAT(csv, Contains(std::string("\nA,0.5,stable,0,low,") + kPinnedStableLowA10));
   CHECK_THAT(csv, Contains("\nA,0.5,closed_form,0,high,"));
   for (const auto& e : fs::directory_iterator(ws.dir() / "results")) CHECK_FALSE(syncseg_test::is_leftover_temporary(e.path()));
 }
@@ -263,7 +281,7 @@ TEST_CASE("windows-map: a CSV row per axis value, the closed-form comparison, an
   CHECK_THAT(csv, Contains("# axis.values = [50, 100, 200]\n"));
   CHECK_THAT(csv, Contains("\nf,A_stable_low,A_stable_low_kind,A_stable_high,A_stable_high_kind,A_unique_low,"
                            "A_unique_high,A_unique_high_kind,A_unique_intervals,A_closed_min,A_closed_max,"));
-  CHECK_THAT(csv, Contains(",B_max_error\n50,0.052471368006"));
+  CHECK_THAT(csv, Contains(std::string(",B_max_error\n50,") + kPinnedStableLowA11));
   CHECK(data_rows(csv) == 3);
   const std::string closed = read_all(ws.dir() / "m" / "closed_forms.csv");
   CHECK_THAT(closed, Contains("\nf,species,end,exact,error,closed_form,relative_difference,gamma_omega2_over_g\n"));
@@ -321,7 +339,7 @@ TEST_CASE("fig3: the phase histogram as CSV, with the predicted windows") {
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("3 values of Γ in [0.08, 0.12], 2 beads each"));
   CHECK_THAT(r.out, Contains("simulated: a single bottom phase"));
-  CHECK_THAT(r.out, Contains("predicted: unique period-1 0.0524714 < Γ < 0.232868"));
+  CHECK_THAT(r.out, Contains(std::string("predicted: unique period-1 ") + kPinnedUniqueA6));
   const std::string csv = read_all(ws.dir() / "f" / "fig3.csv");
   CHECK_THAT(csv, StartsWith("# program = syncseg "));
   CHECK_THAT(csv, Contains("# histogram.gamma_steps = 3\n"));
@@ -382,4 +400,45 @@ TEST_CASE("bench ps runs in a tiny configuration and writes its CSV") {
   const Result bad = ws.run("bench ps --spacings 0");
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, StartsWith("--spacings: 0 is out of range"));
+}
+
+// ---- the pins against the precise reference -----------------------------------------
+
+namespace {
+
+std::string printed(const char* format, double x) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, x);
+  return buffer;
+}
+
+}  // namespace
+
+TEST_CASE("the pinned window digits are the precise reference's to the printed digits") {
+  // The double solver only seeds the reference; its kinds say which boundary condition
+  // each end is. The reference's ends are printed as the program prints them.
+  struct Ends {
+    double stable_low, stable_high, unique_high;
+  };
+  auto reference = [](double eps) {
+    syncseg::ps::OrbitParams p;
+    p.restitution = eps;
+    const auto w = syncseg::ps::find_windows(p);
+    REQUIRE(w.stable);
+    REQUIRE(w.unique.size() == 1);
+    auto solve = [&](const syncseg::ps::WindowEnd& e) {
+      const auto ref = syncseg::ps::precise_window_end(p, e.kind, e.orbit);
+      REQUIRE(ref.converged);
+      return ref.gamma;
+    };
+    return Ends{solve(w.stable->low), solve(w.stable->high), solve(w.unique.front().high)};
+  };
+  const Ends a = reference(0.5), b = reference(0.8);
+  CHECK(printed("%.12g", a.stable_low) + " < Γ < " + printed("%.12g", a.stable_high) == kPinnedStableA);
+  CHECK(printed("%.12g", a.stable_low) + " < Γ < " + printed("%.12g", a.unique_high) == kPinnedUniqueA);
+  CHECK(printed("%.17g", a.stable_low).rfind(kPinnedStableLowA10, 0) == 0);
+  CHECK(printed("%.17g", a.stable_low).rfind(kPinnedStableLowA11, 0) == 0);
+  CHECK(printed("%g", a.stable_low) + " < Γ < " + printed("%g", a.unique_high) == kPinnedUniqueA6);
+  CHECK(printed("%.7f", a.stable_low) + "-" + printed("%.7f", a.unique_high) == kPinnedUniqueA7);
+  CHECK(printed("%.7f", b.stable_low) + "-" + printed("%.7f", b.unique_high) == kPinnedUniqueB7);
 }
