@@ -20,7 +20,7 @@ using namespace syncseg::ps;
 
 namespace {
 
-// README ("Measured figures", ps_analysis/README.md §3): window ends are within their
+// README ("Measured figures", ps_analysis/README.md §5): window ends are within their
 // reported error, and within 3.5e-14 relative (the largest of 788 ends over 200 random
 // points; median 2.2e-16; the large ones at ε > 0.9, where M(T1) loses ~log10(1/(1−ε))
 // digits). A fresh draw may land a little beyond the sample's largest: margin 2.
@@ -49,8 +49,14 @@ OrbitParams random_point(std::mt19937_64& rng) {
 
 struct EndStatistics {
   int ends = 0;
-  double worst_relative = 0.0;      // |Γ − reference| / Γ
+  std::vector<double> relative;     // |Γ − reference| / Γ, for the README's median and 90 %
+  double worst_relative = 0.0;
   double worst_error_ratio = 0.0;   // |Γ − reference| / reported error
+  double worst_reported = 0.0;      // reported error / Γ
+  double quantile(double q) {
+    std::sort(relative.begin(), relative.end());
+    return relative.empty() ? 0.0 : relative[std::size_t(q * double(relative.size() - 1))];
+  }
 };
 
 // Every end of both levels against the reference (range ends are not boundary conditions).
@@ -76,8 +82,10 @@ void check_ends(const OrbitParams& p, EndStatistics& stats) {
     // The end's orbit is the reference's: the same phase, to the orbits' accuracy.
     CHECK(std::abs(e.orbit.phi1 - ref.orbit.phi1) <= 1e-6);
     ++stats.ends;
+    stats.relative.push_back(true_error / ref.gamma);
     stats.worst_relative = std::max(stats.worst_relative, true_error / ref.gamma);
     stats.worst_error_ratio = std::max(stats.worst_error_ratio, true_error / e.error);
+    stats.worst_reported = std::max(stats.worst_reported, e.error / e.gamma);
   }
 }
 
@@ -85,8 +93,9 @@ void check_ends_of_draws(int draws, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   EndStatistics stats;
   for (int k = 0; k < draws; ++k) check_ends(random_point(rng), stats);
-  WARN(stats.ends << " window ends: largest relative error " << stats.worst_relative
-                  << ", largest true / reported error " << stats.worst_error_ratio);
+  WARN(stats.ends << " window ends: relative error median " << stats.quantile(0.5) << ", 90 % "
+                  << stats.quantile(0.9) << ", largest " << stats.worst_relative << "; largest true / reported error "
+                  << stats.worst_error_ratio << "; largest reported error " << stats.worst_reported << " relative");
   CHECK(stats.ends >= 3 * draws);
 }
 
