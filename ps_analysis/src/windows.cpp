@@ -37,6 +37,7 @@ constexpr double kOffCentreSplit = 0.375;
 // largest deviation falls short of the noise's range (measured: the factor 2 bounds the true
 // error in every one of the precise reference's cases, tests/ps_analysis/window_reference_test.cpp).
 constexpr int kNoiseSamples = 4;
+constexpr double kRoundingFloor = 4.0;
 constexpr double kNoiseSafety = 2.0;
 // At g > 0 the pole of Γ(T1) at T1 = T/2 is always sampled, with geometric samples
 // T/2 ± T·2^-k towards it, k in [first, last]: from about the grid's spacing down to the
@@ -217,8 +218,13 @@ class Scanner {
       end.error = good.regular && back.regular ? std::abs(good.orbit.gamma - back.orbit.gamma)
                                                : std::abs(end.gamma - in.orbit.gamma);
     }
-    // Never below the rounding of Γ itself (at a fold Γ is flat across the bracket).
-    end.error = std::max(end.error, 4.0 * std::numeric_limits<double>::epsilon() * end.gamma);
+    // Never below the rounding of Γ itself (at a fold Γ is flat across the bracket), which M
+    // amplifies by ~1/(1 − ε) over the whole family (ps_analysis/README.md §1): a
+    // systematic error, the same at neighbouring parameters, so not in evaluation_error's
+    // scatter. Measured against the precise reference at ε in (0.95, 0.999): up to
+    // 2.1 ε_mach Γ/(1 − ε); the factor 4 leaves margin.
+    end.error = std::max(end.error, kRoundingFloor * std::numeric_limits<double>::epsilon() * end.gamma /
+                                        (1.0 - params_.restitution));
     // The bracket's width does not see the rounding of Γ(p) and of the indicator, which the
     // precise reference measured at up to ~5e-15 relative (M(T1) loses digits towards the
     // pole): add it.
@@ -500,16 +506,20 @@ WindowReport find_windows(const OrbitParams& params, const WindowOptions& option
         next.push_back(u);
         continue;
       }
+      // The end is where the second stable orbit appears or disappears: a fold on another
+      // branch is named so; any other mechanism (at g = 0 the primary's own pitchfork, where
+      // the asymmetric pair is born; a grazing or a period doubling of the other orbit)
+      // keeps its own kind. (Every such end was called a fold, and the precise reference,
+      // solving a fold there, found none: regression_unique_end_kind_test.)
+      auto by_other = [](BoundaryKind k) { return k == BoundaryKind::Fold ? BoundaryKind::OtherBranchFold : k; };
       if (other.low.gamma > u.low.gamma) {
         GammaInterval left{u.low, other.low};
-        // A second stable orbit born in a fold on another branch; at g = 0 the asymmetric
-        // pair is born in the primary's own pitchfork, and keeps that kind.
-        if (other.low.kind != BoundaryKind::Pitchfork) left.high.kind = BoundaryKind::OtherBranchFold;
+        left.high.kind = by_other(other.low.kind);
         next.push_back(left);
       }
       if (other.high.gamma < u.high.gamma) {
         GammaInterval right{other.high, u.high};
-        right.low.kind = BoundaryKind::OtherBranchFold;
+        right.low.kind = by_other(other.high.kind);
         next.push_back(right);
       }
     }

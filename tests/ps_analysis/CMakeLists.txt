@@ -41,3 +41,5 @@ syncseg_add_test(ps_precise_reference_test SOURCES precise_reference_test.cpp LI
 syncseg_add_test(ps_window_reference_test SOURCES window_reference_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
 syncseg_add_test(ps_regression_window_error_bound_test
                  SOURCES regression_window_error_bound_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_unique_end_kind_test
+                 SOURCES regression_unique_end_kind_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)

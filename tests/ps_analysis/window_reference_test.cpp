@@ -21,13 +21,14 @@ using namespace syncseg::ps;
 namespace {
 
 // README ("Measured figures", ps_analysis/README.md §5): window ends are within their
-// reported error, and within 3.5e-14 relative (the largest of 788 ends over 200 random
-// points; median 2.2e-16; the large ones at ε > 0.9, where M(T1) loses ~log10(1/(1−ε))
-// digits). A fresh draw may land a little beyond the sample's largest: margin 2.
-constexpr double kClaimedEndAccuracy = 3.5e-14;
+// reported error, and within 1e-13 relative for ε < 0.95 (the largest over three samples of
+// 200 random points, ~2400 ends, was 8.5e-14; median 2.5e-16; the large ones at ε > 0.9,
+// where M(T1) loses ~log10(1/(1−ε)) digits). A fresh draw may land a little beyond the
+// samples' largest: margin 2.
+constexpr double kClaimedEndAccuracy = 1e-13;
 constexpr double kEndMargin = 2.0;
 // The reported error bounds the true one with no factor: the precise reference measured
-// |true error| / reported error <= 0.84 over those 788 ends.
+// |true error| / reported error <= 0.87 over those ends and 0.40 at ε in (0.95, 0.999).
 constexpr double kReportedErrorFactor = 1.0;
 // ps_analysis/README.md §1: all_orbits' orbits agree with the reference to 2e-14 in φ1,
 // in V / (Γω + gT) and in T1 / T (largest over 172 orbits of 60 random points), and their
@@ -39,11 +40,17 @@ constexpr double kOrbitMargin = 2.0;
 // The reference's own error estimate must be far below what it checks.
 constexpr double kReferenceError = 1e-40;
 
-OrbitParams random_point(std::mt19937_64& rng) {
+struct Ranges {
+  double eps_low = 0.05, eps_high = 0.95, f_low = 20.0, f_high = 150.0;
+};
+
+// H uniform in (0.1, 2); f log-uniform when the range spans more than a decade.
+OrbitParams random_point(std::mt19937_64& rng, const Ranges& r = {}) {
   OrbitParams p;
-  p.restitution = core::uniform(rng, 0.05, 0.95);
+  p.restitution = core::uniform(rng, r.eps_low, r.eps_high);
   p.room = core::uniform(rng, 0.1, 2.0);
-  p.frequency = core::uniform(rng, 20.0, 150.0);
+  p.frequency = r.f_high > 10 * r.f_low ? std::exp(core::uniform(rng, std::log(r.f_low), std::log(r.f_high)))
+                                        : core::uniform(rng, r.f_low, r.f_high);
   return p;
 }
 
@@ -59,7 +66,8 @@ struct EndStatistics {
   }
 };
 
-// Every end of both levels against the reference (range ends are not boundary conditions).
+// Every end of both levels against the reference (range ends are not boundary conditions);
+// the accuracy claim is held where it is stated, ε < 0.95, the reported error everywhere.
 void check_ends(const OrbitParams& p, EndStatistics& stats) {
   WindowOptions options;
   options.gamma_high = 10.0;  // no window is clipped at H <= 2
@@ -78,7 +86,7 @@ void check_ends(const OrbitParams& p, EndStatistics& stats) {
     // Γ − reference, with the reference's low part: the difference is exact to ~1e-32.
     const double true_error = std::abs((e.gamma - ref.gamma) - ref.gamma_tail);
     CHECK(true_error <= kReportedErrorFactor * e.error);
-    CHECK(true_error <= kEndMargin * kClaimedEndAccuracy * ref.gamma);
+    if (p.restitution < 0.95) CHECK(true_error <= kEndMargin * kClaimedEndAccuracy * ref.gamma);
     // The end's orbit is the reference's: the same phase, to the orbits' accuracy.
     CHECK(std::abs(e.orbit.phi1 - ref.orbit.phi1) <= 1e-6);
     ++stats.ends;
@@ -89,10 +97,10 @@ void check_ends(const OrbitParams& p, EndStatistics& stats) {
   }
 }
 
-void check_ends_of_draws(int draws, std::uint64_t seed) {
+void check_ends_of_draws(int draws, std::uint64_t seed, const Ranges& ranges = {}) {
   std::mt19937_64 rng(seed);
   EndStatistics stats;
-  for (int k = 0; k < draws; ++k) check_ends(random_point(rng), stats);
+  for (int k = 0; k < draws; ++k) check_ends(random_point(rng, ranges), stats);
   WARN(stats.ends << " window ends: relative error median " << stats.quantile(0.5) << ", 90 % "
                   << stats.quantile(0.9) << ", largest " << stats.worst_relative << "; largest true / reported error "
                   << stats.worst_error_ratio << "; largest reported error " << stats.worst_reported << " relative");
@@ -109,6 +117,13 @@ TEST_CASE("window ends agree with the precise reference within their reported er
 TEST_CASE("window ends agree with the precise reference within their reported error, on 200 random points",
           "[windows][precise][long]") {
   check_ends_of_draws(200, 8);
+}
+
+TEST_CASE("window ends are within their reported error beyond the ranges: eps up to 0.999 and f up to 5000",
+          "[windows][precise]") {
+  // Where M(T1) is worst conditioned (ε -> 1) and where the fold nears the pole (high f).
+  check_ends_of_draws(8, 9, Ranges{0.95, 0.999, 20.0, 150.0});
+  check_ends_of_draws(8, 10, Ranges{0.05, 0.95, 150.0, 5000.0});
 }
 
 TEST_CASE("the paper's windows agree with the precise reference", "[windows][precise]") {

@@ -27,7 +27,7 @@ namespace {
 // (measured 7.8e-16 over the 18 cases below, the closed forms' own rounding included);
 constexpr double kClaimedClosedForm = 8e-16;
 // every end reports an achieved error <= 1e-14 relative at these parameters (ε = 0.5, 0.8,
-// f = 50-800; measured 6.4e-15), and that error bounds its true one
+// f = 50-800; measured 9.5e-15), and that error bounds its true one
 // (window_reference_test holds that against the precise reference).
 constexpr double kClaimedReportedError = 1e-14;
 constexpr double kClaimMargin = 2.0;
