@@ -14,6 +14,7 @@
 #include "syncseg/core/random.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
 #include "syncseg/ps_analysis/precise_reference.hpp"
+#include "syncseg/ps_analysis/windows.hpp"
 
 using namespace syncseg;
 using namespace syncseg::ps;
@@ -151,12 +152,10 @@ TEST_CASE("det D = eps^4 in 50 digits on every orbit of many parameter points", 
 
 TEST_CASE("a window end does not depend on the seed it starts from", "[precise]") {
   // The double solver's answer is one seed; a seed moved by 1e-4 relative in every unknown
-  // (far outside the double solver's error) converges to the same root.
-  OrbitParams p;  // the paper's species A
-  const OrbitSet set = all_orbits(p, 0.0524714);  // just above the fold at Γ_min
-  REQUIRE(set.orbits.size() == 2);
-  for (const auto& [kind, seed] : {std::pair{BoundaryKind::Fold, set.orbits[0].orbit},
-                                   std::pair{BoundaryKind::Fold, set.orbits[1].orbit}}) {
+  // (far outside the double solver's error) converges to the same root. Both orbits just
+  // above the fold at Γ_min reach the same fold; the period doubling of species A and the
+  // grazing that ends the window at ε = 0.3 are reached from their moved ends.
+  auto check_same = [](const OrbitParams& p, BoundaryKind kind, const Orbit& seed) {
     const PreciseWindowEnd a = precise_window_end(p, kind, seed);
     Orbit moved = seed;
     moved.gamma *= 1 + 1e-4;
@@ -164,12 +163,27 @@ TEST_CASE("a window end does not depend on the seed it starts from", "[precise]"
     moved.V *= 1 - 1e-4;
     moved.T1 *= 1 + 1e-4;
     const PreciseWindowEnd b = precise_window_end(p, kind, moved);
-    INFO(a.gamma_digits << " vs " << b.gamma_digits);
+    INFO(to_string(kind) << ": " << a.gamma_digits << " vs " << b.gamma_digits);
     REQUIRE(a.converged);
     REQUIRE(b.converged);
     CHECK(relative_difference(a.gamma_digits, Real(b.gamma_digits)) <= kSeedIndependence);
     CHECK(relative_difference(a.orbit.phi1_digits, Real(b.orbit.phi1_digits)) <= kSeedIndependence);
-  }
+  };
+  const OrbitParams paper;  // species A
+  const OrbitSet set = all_orbits(paper, 0.0524714);
+  REQUIRE(set.orbits.size() == 2);
+  check_same(paper, BoundaryKind::Fold, set.orbits[0].orbit);
+  check_same(paper, BoundaryKind::Fold, set.orbits[1].orbit);
+  const WindowReport a = find_windows(paper);
+  REQUIRE(a.stable);
+  REQUIRE(a.stable->high.kind == BoundaryKind::PeriodDoubling);
+  check_same(paper, BoundaryKind::PeriodDoubling, a.stable->high.orbit);
+  OrbitParams low_eps;
+  low_eps.restitution = 0.3;
+  const WindowReport g = find_windows(low_eps);
+  REQUIRE(g.stable);
+  REQUIRE(g.stable->high.kind == BoundaryKind::Grazing);
+  check_same(low_eps, BoundaryKind::Grazing, g.stable->high.orbit);
 }
 
 TEST_CASE("a range end is not a boundary condition and is refused with the kind", "[precise]") {
