@@ -31,10 +31,12 @@ constexpr int kMaxNewtonSteps = 40;
 constexpr int kMaxFlightSteps = 100;
 constexpr int kOutputDigits = 40;
 // Samples per flight when the grazing end's touching point is looked for, besides the
-// geometric ones towards both ends (a departure-plate graze at small ε sits right after
-// the impact).
+// geometric ones towards both ends, every octave from τ/2 down to τ·2^-60: a
+// departure-plate graze at small ε sits right after the impact, at s ≈ sqrt(6εa/(Γω³ cos φ))
+// (7e-4 τ at ε = 1e-6, f = 3e4, inside the first uniform cell: with octaves only below
+// τ·2^-12 its minimum was missed and Newton diverged).
 constexpr int kGrazeScanSamples = 500;
-constexpr int kGrazeScanOctaves = 50;
+constexpr int kGrazeScanOctaves = 60;
 
 Real pi() { return boost::math::constants::pi<Real>(); }
 
@@ -335,8 +337,8 @@ Touch find_touch(const Model& m, const Real& V, const Real& phi1, const Real& T1
     std::vector<Real> s;
     for (int i = 1; i < kGrazeScanSamples; ++i) s.push_back(tau * i / kGrazeScanSamples);
     for (int k = 1; k <= kGrazeScanOctaves; ++k) {
-      s.push_back(ldexp(tau, -k - 11));
-      s.push_back(tau - ldexp(tau, -k - 11));
+      s.push_back(ldexp(tau, -k));
+      s.push_back(tau - ldexp(tau, -k));
     }
     std::sort(s.begin(), s.end());
     for (const bool bottom : {true, false}) {

@@ -19,7 +19,8 @@ TEST_CASE("regression: at g = 0 the unique window ends in the pitchfork, not in 
     INFO(r.report());
     REQUIRE(r.unique.size() == 1);
     CHECK(r.unique[0].high.kind == BoundaryKind::Pitchfork);
-    CHECK(r.unique[0].high.gamma == Approx(closed_form_window(eps, p.room).gamma_max).epsilon(1e-9));
+    // The README's closed-form claim, <= 8e-16 relative (measured 2.2e-16, 3.3e-16), margin 2.
+    CHECK(r.unique[0].high.gamma == Approx(closed_form_window(eps, p.room).gamma_max).epsilon(2 * 8e-16));
   }
   // With g > 0 the other branch is born in its own fold, and is labelled so.
   OrbitParams p;

@@ -126,6 +126,27 @@ TEST_CASE("window ends are within their reported error beyond the ranges: eps up
   check_ends_of_draws(8, 10, Ranges{0.05, 0.95, 150.0, 5000.0});
 }
 
+TEST_CASE("the grazing right after the departure at eps -> 0 agrees with the precise reference", "[windows][precise]") {
+  // regression_window_grazing_departure_test's point: the gap's minimum is only
+  // ~sqrt(6εa/(Γω³ cos φ1)) after the impact (7e-4 of the flight at ε = 1e-6), where the
+  // reference must find it. (At ε = 0 the touch is the departure itself, a degenerate root.)
+  OrbitParams p;
+  p.room = 0.48529648150906934;
+  p.frequency = 33424.343753557376;
+  p.gravity = 1604.5205014082264;
+  for (const double eps : {1e-12, 1e-9, 1e-6, 1e-3}) {
+    p.restitution = eps;
+    const WindowReport r = find_windows(p);
+    REQUIRE(r.stable);
+    const WindowEnd& end = r.stable->high;
+    REQUIRE(end.kind == BoundaryKind::Grazing);
+    const PreciseWindowEnd ref = precise_window_end(p, end.kind, end.orbit);
+    INFO("eps " << eps << ": " << end.describe() << ", reference " << ref.gamma_digits);
+    REQUIRE(ref.converged);
+    CHECK(std::abs((end.gamma - ref.gamma) - ref.gamma_tail) <= end.error);
+  }
+}
+
 TEST_CASE("the paper's windows agree with the precise reference", "[windows][precise]") {
   // Species A and B (ε = 0.5, 0.8) at H = 0.5, f = 50, g = 980: every end of both levels.
   EndStatistics stats;
