@@ -32,13 +32,17 @@ Totals totals(const Simulation& sim) {
 }
 
 // Conservation bounds. Each elastic collision rounds the pair's new velocities (a few
-// ulps of them): energy changes by ~8ε of the pair's energy, ~16ε/N of the total, and
-// momentum by ~4ε of the pair's speeds. Summed linearly over every collision of a
-// 10^6-event run (~2e5 collisions), the energy bound is ~1e-12 relative; the brief's
-// 1e-10 is kept, 100x above it. Momentum: 4ε per collision of ~2 speeds, over 2e5
-// collisions, relative to the sum of all |v| components: 1e-11.
-constexpr double kEnergyRel = 1e-10;
-constexpr double kMomentumRel = 1e-11;
+// ulps of them, ~8ε of the pair's energy). The drift measured grows with the number of
+// pair collisions and hardly with the seed (2026-12-18, seeds 11-13: cube 2.7-2.9e-14 over
+// 1.4e5 collisions; bilayer 1.61-1.63e-13 over 5.7e5, whose static plates reflect
+// exactly). The README claims these figures; each is held to its claim with a margin of 3
+// for other compilers and math libraries.
+constexpr double kPlatformMargin = 3.0;
+constexpr double kCubeEnergyClaim = 3e-14;       // README: "3e-14 over 10^6 elastic events (cube)"
+constexpr double kBilayerEnergyClaim = 1.6e-13;  // README: "1.6e-13 in the bilayer with standing plates"
+// Momentum: ~4ε per collision of ~2 speeds, relative to the sum of all |v| components;
+// measured 0.5-8e-17 (no README claim): held to 1e-15, over 10x the measured.
+constexpr double kMomentumRel = 1e-15;
 constexpr std::int64_t kEvents = 1'000'000;
 
 // Runs until at least kEvents events, in steps of `dt`.
@@ -49,7 +53,8 @@ void run_events(Simulation& sim, double dt) {
 }  // namespace
 
 TEST_CASE("elastic cube: energy and momentum conserved over 10^6 events", "[elastic]") {
-  Simulation sim(elastic_cube(1000, 0.05, 11));
+  const std::uint64_t seed = GENERATE(11u, 12u, 13u);
+  Simulation sim(elastic_cube(1000, 0.05, seed));
   const Totals before = totals(sim);
   run_events(sim, 10.0);
   const Totals after = totals(sim);
@@ -57,17 +62,18 @@ TEST_CASE("elastic cube: energy and momentum conserved over 10^6 events", "[elas
   const double drift = std::abs(after.kinetic - before.kinetic) / before.kinetic;
   const double mom = std::max({std::abs(after.px - before.px), std::abs(after.py - before.py),
                                std::abs(after.pz - before.pz)}) / before.speed_sum;
-  WARN("elastic cube, 10^6 events (" << sim.counters().pair << " collisions): relative energy drift " << drift
+  WARN("elastic cube, seed " << seed << ", 10^6 events (" << sim.counters().pair << " collisions): relative energy drift " << drift
                                       << ", momentum change / sum|v| " << mom);
   CHECK(sim.counters().pair > 100'000);
-  CHECK(drift <= kEnergyRel);
+  CHECK(drift <= kPlatformMargin * kCubeEnergyClaim);
   CHECK(mom <= kMomentumRel);
   CHECK(sim.check_invariants().ok());
 }
 
 TEST_CASE("elastic bilayer (Γ = 0, g = 0): energy and horizontal momentum conserved over 10^6 events",
           "[elastic]") {
-  SystemParams p = edmd::test::small_paper_bilayer();
+  const std::uint64_t seed = GENERATE(11u, 12u, 13u);
+  SystemParams p = edmd::test::small_paper_bilayer(30.0, 784, seed);
   p.drive.amplitude = 0.0;
   p.gravity = 0.0;
   p.restitution = edmd::test::single_species(1.0);
@@ -80,14 +86,14 @@ TEST_CASE("elastic bilayer (Γ = 0, g = 0): energy and horizontal momentum conse
   INFO(sim.report());
   const double drift = std::abs(after.kinetic - before.kinetic) / before.kinetic;
   const double mom = std::max(std::abs(after.px - before.px), std::abs(after.py - before.py)) / before.speed_sum;
-  WARN("elastic bilayer, 10^6 events (" << sim.counters().pair << " pair, "
+  WARN("elastic bilayer, seed " << seed << ", 10^6 events (" << sim.counters().pair << " pair, "
                                          << sim.counters().bottom + sim.counters().top
                                          << " plate collisions): relative energy drift " << drift
                                          << ", horizontal momentum change / sum|v| " << mom);
   CHECK(sim.counters().pair > 100'000);
   CHECK(sim.counters().bottom + sim.counters().top > 100'000);
   CHECK(sim.counters().ride_starts == 0);  // static plates press nothing
-  CHECK(drift <= kEnergyRel);
+  CHECK(drift <= kPlatformMargin * kBilayerEnergyClaim);
   CHECK(mom <= kMomentumRel);
   CHECK(sim.check_invariants().ok());
 }

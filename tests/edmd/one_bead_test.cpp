@@ -25,17 +25,20 @@ using edmd::test::kTwoPi;
 
 namespace {
 
-// Tolerances. Absolute times are ~40 time units, so their own representation is good to
-// ulp(40) ≈ 7e-15 = 3.6e-13 T; on an attracting orbit the per-impact contact brackets
-// (4e-16 T) do not accumulate. Allow ~300x that: 1e-10 periods.
-constexpr double kTimeTolPeriods = 1e-10;
+// Tolerances, each the README's claim (or the measured figure where it claims none) with
+// a margin of 3 for other compilers and math libraries. Times: compared as period counts
+// (~2000), whose own representation is good to ulp(2000) = 2.3e-13 T; on an attracting
+// orbit the per-impact contact brackets (4e-16 T) do not accumulate. Measured 2026-12-18:
+// at most 2.27e-13 T (one ulp), the README's "3e-13 T".
+constexpr double kPlatformMargin = 3.0;
+constexpr double kTimeClaimPeriods = 3e-13;
+constexpr double kTimeTolPeriods = kPlatformMargin * kTimeClaimPeriods;
 // Phases are reduced (edmd: ωt on the rebased clock; core: 2π·fraction): both good to a
-// few ulps of 2π, plus the contact brackets; 1e-11 rad is ~4000 brackets of 4e-16 T.
-// (Measured: up to 2e-12 rad, at a near-grazing impact of one transient.)
-constexpr double kPhaseTol = 1e-11;
+// few ulps of 2π, plus the contact brackets. Measured: up to 1.1e-13 rad (ε = 0.8).
+constexpr double kPhaseTol = kPlatformMargin * 1.2e-13;
 // Velocities relative to the velocity scale Γω + gT (plate speed, velocity gained in a
-// period): measured differences are up to 5e-13 of it; 1e-11 leaves a 20x margin.
-constexpr double kVelocityRelTol = 1e-11;
+// period): measured differences up to 7.4e-14 of it.
+constexpr double kVelocityRelTol = kPlatformMargin * 8e-14;
 
 struct Impacts : Observer {
   bool wants_plates() const override { return true; }
