@@ -9,6 +9,7 @@ syncseg_add_test(edmd_kernels_test SOURCES kernels_test.cpp LIBS syncseg::edmd L
 syncseg_add_test(edmd_cells_test SOURCES cells_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_scheduler_test SOURCES scheduler_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_simulation_test SOURCES simulation_test.cpp LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_checkpoint_test SOURCES checkpoint_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_invariants_test SOURCES invariants_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_one_bead_test SOURCES one_bead_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_elastic_test SOURCES elastic_test.cpp LIBS syncseg::edmd LABELS edmd)
