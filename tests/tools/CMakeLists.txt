@@ -35,6 +35,11 @@ add_dependencies(tools_simulate_test syncseg)
 syncseg_add_test(tools_phase_diagram_test SOURCES tools_phase_diagram_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_test syncseg)
+# The failure path of simulate and phase-diagram: exit 1, nothing written, the checkpoint
+# kept and resumed.
+syncseg_add_test(tools_failure_path_test SOURCES tools_failure_path_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_failure_path_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_failure_path_test syncseg)
 
 # The one-way flow between the libraries and between tools' layers, from the #includes.
 add_test(NAME tools_layers_test
