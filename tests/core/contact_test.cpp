@@ -62,6 +62,9 @@ struct Tally {
   double max_well_conditioned_error = 0.0;   // crossings with depth/(rate T) < kWellConditioned
   double max_depth_ratio = 0.0;              // deepest penetration before the contact / tolerance
   double max_gap_ratio = 0.0;                // |gap at contact| / tolerance
+  // The reported time_error against the true error (see check_solve, 3.).
+  long bound_checked = 0;
+  double max_error_over_reported = 0.0;  // true error / (reported + the gap's rounding over the rate)
 };
 
 // Returns an empty string when the solve is right, else a description of what is wrong.
@@ -153,6 +156,19 @@ std::string check_solve(const BeadPlateParams& params, const FlightStart& st, co
         if (err > allowed) {
           std::snprintf(buf, sizeof buf, "time error %.3Le periods (allowed %.3Le) at s = %.17Le",
                         err / T, allowed / T, S);
+          return buf;
+        }
+        // The reported error (the final bracket's width) bounds the error of the root of
+        // the gap as the solver evaluates it, in double; the true root lies further off by
+        // at most that gap's rounding over the rate, which here always exceeds a tenth of
+        // the bracket (64 ulps of the gap's terms): the two together must hold.
+        const ld rounding = 4.0L * depth / -r;
+        ++tally.bound_checked;
+        tally.max_error_over_reported =
+            std::max(tally.max_error_over_reported, double(err / (ld(c.time_error) + rounding)));
+        if (err > ld(c.time_error) + rounding) {
+          std::snprintf(buf, sizeof buf, "true time error %.3Le beyond the reported %.3e + rounding %.3Le at s = %.17Le",
+                        err, c.time_error, rounding, S);
           return buf;
         }
       } else {
@@ -533,12 +549,19 @@ TEST_CASE("contact: random configurations against the certified brute-force scan
       "contact scan: %ld configs (%ld with Γω² < g, %ld with Γω² > g, %ld with g = 0): %ld found, %ld never,\n"
       "  %ld genuine crossings, %ld grazing, %ld at s = 0; max time error %.3g periods (ill-conditioned grazing included),\n"
       "  %.3g of the allowed bound in the linear regime, %.3g periods where well conditioned; deepest pre-contact gap %.3g of the depth tolerance,\n"
-      "  max |gap at contact| %.3g of its tolerance; max %d evaluations and %d pieces per solve\n",
+      "  max |gap at contact| %.3g of its tolerance; max %d evaluations and %d pieces per solve;\n"
+      "  %ld crossings with the reported error checked, max true/bound %.3g; %ld scan intervals unresolved\n",
       tally.configs, ratio_below_one, ratio_above_one, no_gravity, tally.found, tally.never, tally.crossings,
       tally.grazing, tally.immediate, tally.max_time_error_periods, tally.max_time_error_ratio,
       tally.max_well_conditioned_error, tally.max_depth_ratio, tally.max_gap_ratio, tally.max_evaluations,
-      tally.max_pieces);
+      tally.max_pieces, tally.bound_checked, tally.max_error_over_reported, tally.unresolved);
   REQUIRE(tally.configs == kConfigs);
+  // The reported error bounds the true one on many crossings, not one.
+  REQUIRE(tally.bound_checked > kConfigs / 4);
+  REQUIRE(tally.max_error_over_reported <= 1.0);
+  // Every scan proved its interval clear: none left unresolved at the depth limit (an
+  // unresolved interval is one where a missed contact could hide).
+  REQUIRE(tally.unresolved == 0);
   REQUIRE(tally.crossings > kConfigs / 2);
   REQUIRE(ratio_below_one > 1000);
   REQUIRE(ratio_above_one > 1000);

@@ -67,7 +67,7 @@ struct Contact {
   Plate plate = Plate::Bottom;
   double time = 0.0;            ///< s, time after the flight start
   double approach_speed = 0.0;  ///< relative speed towards the plate at contact (≥ 0)
-  double time_error = 0.0;      ///< width of the final bracket on `time` (an error bound)
+  double time_error = 0.0;      ///< bracket width: the error vs the double gap's root (add its rounding/speed)
   int evaluations = 0;          ///< gap and gap-derivative evaluations spent
   int pieces = 0;               ///< monotone pieces examined
 
