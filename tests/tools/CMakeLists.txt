@@ -19,16 +19,16 @@ syncseg_add_test(tools_observers_test SOURCES tools_observers_test.cpp LIBS sync
 # (not a -D flag, which would not match the precompiled Catch2 header's flags).
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/syncseg_program.hpp
      CONTENT "#pragma once\n#define SYNCSEG_PROGRAM \"$<TARGET_FILE:syncseg>\"\n#define SYNCSEG_SOURCE_DIR \"${PROJECT_SOURCE_DIR}\"\n")
-syncseg_add_test(tools_cli_test SOURCES tools_cli_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_cli_test SOURCES tools_cli_test.cpp LIBS syncseg_tools SKIP_RETURN_CODE 77)  # 77: gnuplot missing (cli_workspace.hpp)
 target_include_directories(tools_cli_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_cli_test syncseg)
 # The ps_analysis subcommands end to end (window, orbit, windows-map, fig3, bench ps).
-syncseg_add_test(tools_ps_cli_test SOURCES tools_ps_cli_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_ps_cli_test SOURCES tools_ps_cli_test.cpp LIBS syncseg_tools SKIP_RETURN_CODE 77)  # 77: gnuplot missing (cli_workspace.hpp)
 target_include_directories(tools_ps_cli_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_ps_cli_test syncseg)
 # `syncseg simulate` (the scene reader, and the program end to end: outputs, bad scenes,
 # kill -9 and --resume).
-syncseg_add_test(tools_simulate_test SOURCES tools_simulate_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_simulate_test SOURCES tools_simulate_test.cpp LIBS syncseg_tools SKIP_RETURN_CODE 77)  # 77: gnuplot missing (cli_workspace.hpp)
 target_include_directories(tools_simulate_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_simulate_test syncseg)
 # `syncseg phase-diagram` end to end (bad scenes, predicted regions, threads, --resume).

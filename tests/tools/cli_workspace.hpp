@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +38,21 @@ inline std::vector<std::string> lines_of(const std::string& text) {
 inline bool is_leftover_temporary(const fs::path& p) {
   const std::string name = p.filename().string();
   return !name.empty() && name[0] == '.' && name != syncseg::tools::OutputBatch::kManifestName;
+}
+
+inline bool have_gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+
+// The exit status ctest reads as "skipped" (SKIP_RETURN_CODE of the executables that use it,
+// tests/tools/CMakeLists.txt).
+inline constexpr int kSkippedStatus = 77;
+
+// First thing in a test case that needs gnuplot: without it, says so on stderr and exits
+// with kSkippedStatus, so that ctest shows the case as skipped rather than passed (ctest
+// runs one test case per process). CI has gnuplot: there the case runs.
+inline void skip_without_gnuplot(const char* what) {
+  if (have_gnuplot()) return;
+  std::fprintf(stderr, "SKIPPED: %s needs gnuplot, which is not on PATH\n", what);
+  std::exit(kSkippedStatus);
 }
 
 struct Result {

@@ -120,8 +120,8 @@ TEST_CASE("beads that end riding (Γ = 0) have no phase spread, said in words, n
 }
 
 TEST_CASE("the altitude figure draws at most 64 beads of a species, and says so") {
+  syncseg_test::skip_without_gnuplot("the altitude figure");
   const Workspace ws("manybeads");
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) return;  // no figure without gnuplot
   ws.write("many.toml", "name = \"many\"\n[species.A]\nbeads = 70\n[run]\ntransient = 1\nperiods = 1\n"
                         "[observe.figure]\nsamples_per_period = 4\nkeep_script = true\n[output]\ndir = \"results\"\n");
   const Result r = ws.run("bounce many.toml -q");

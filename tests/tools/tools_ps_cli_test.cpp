@@ -28,8 +28,6 @@ using syncseg_test::Workspace;
 
 namespace {
 
-bool have_gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
-
 std::string scene_path(const std::string& name) { return std::string(SYNCSEG_SOURCE_DIR) + "/data/scenes/" + name; }
 
 // The number at a path of object keys ("species" indices are given as numbers in the path).
@@ -251,7 +249,7 @@ TEST_CASE("orbit: every period-1 orbit at one Gamma, as text and as JSON") {
 // ---- windows-map ---------------------------------------------------------------------
 
 TEST_CASE("windows-map: a CSV row per axis value, the closed-form comparison, and the figures") {
-  if (!have_gnuplot()) return;  // the figures need gnuplot; the next test checks the CSV without it
+  syncseg_test::skip_without_gnuplot("windows-map's figures (the next test checks the CSV without them)");
   const Workspace ws("ps_map");
   const Result r = ws.run("windows-map --eps 0.5,0.8 --values 50,100,200 --out m -q --observe figure,closed_form_error");
   INFO(r.err);
@@ -347,7 +345,11 @@ TEST_CASE("the shipped ps scenes read and run (shortened by flags)") {
   CHECK(paper.status == 0);
   CHECK_THAT(paper.out, Contains("paper: PS windows in Γ at H = 0.5, f = 50, g = 980"));
   CHECK_FALSE(fs::exists(ws.dir() / "out"));  // csv = false: nothing written
-  if (!have_gnuplot()) return;
+}
+
+TEST_CASE("the shipped ps scenes draw their figures (shortened by flags)") {
+  syncseg_test::skip_without_gnuplot("the shipped ps scenes' figures");
+  const Workspace ws("ps_scene_figures");
   const Result map = ws.run("windows-map " + scene_path("fig7_map.toml") + " --range 40,60,2 --out m -q");
   INFO(map.err);
   CHECK(map.status == 0);

@@ -37,6 +37,7 @@ using syncseg_test::read_all;
 using syncseg_test::lines_of;
 using syncseg_test::Result;
 using syncseg_test::Workspace;
+using syncseg_test::have_gnuplot;
 
 namespace {
 
@@ -59,8 +60,6 @@ std::string error_of(const std::string& text, std::vector<std::string> species =
   }
   return "";
 }
-
-bool have_gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
 // A CSV without the header lines that differ between two runs of one scene.
 std::string without_run_lines(const std::string& csv) {
@@ -216,6 +215,7 @@ TEST_CASE("simulate: a tiny scene writes extended XYZ, CSVs with full headers an
   const Workspace ws("simulate_tiny");
   ws.write("tiny.toml", kTinyScene);
   const bool figures = have_gnuplot();
+  if (!figures) WARN("gnuplot is not on PATH: the PNGs are not checked");
   const Result r = ws.run(std::string("simulate tiny.toml -q") + (figures ? "" : " --no-figures"));
   INFO(r.err);
   REQUIRE(r.status == 0);
@@ -291,7 +291,7 @@ TEST_CASE("simulate: a tiny scene writes extended XYZ, CSVs with full headers an
 TEST_CASE("simulate: a run too short for a figure leaves it out with a note and keeps the rest") {
   // t_end = 0.005: one segregation sample (t = 0, no L on log axes yet) and an angle window
   // that starts after the end. gnuplot refused such figures and the whole run was lost.
-  if (!have_gnuplot()) return;  // without gnuplot no figure is drawn at all
+  syncseg_test::skip_without_gnuplot("leaving out a figure with nothing to plot");
   const Workspace ws("simulate_short");
   std::string scene = kTinyScene;
   const std::string bins = "[observe.collision_angles]\nbins = 18\n";
