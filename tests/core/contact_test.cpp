@@ -562,6 +562,9 @@ TEST_CASE("contact: random configurations against the certified brute-force scan
   // Every scan proved its interval clear: none left unresolved at the depth limit (an
   // unresolved interval is one where a missed contact could hide).
   REQUIRE(tally.unresolved == 0);
+  // Where the root is well conditioned the error is the bracket's: within twice the
+  // default tolerance (measured 2.4e-16 periods).
+  REQUIRE(tally.max_well_conditioned_error <= 2.0 * kSolverTol);
   REQUIRE(tally.crossings > kConfigs / 2);
   REQUIRE(ratio_below_one > 1000);
   REQUIRE(ratio_above_one > 1000);

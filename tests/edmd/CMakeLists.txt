@@ -1,6 +1,6 @@
 # tests/edmd: unit tests of syncseg::edmd, one executable per unit, plus regression tests
 # for the bugs they found (regression_*). The slow statistical cases (the paper's Fig. 4
-# and Fig. 6, ~13 s in Release) are tagged [long] and their executable is labelled
+# and Fig. 6 over five seeds, ~50 s in Release) are tagged [long] and their executable is labelled
 # "long", so that the sanitizer run (ctest -LE long) leaves them out.
 # (One label per test: syncseg_add_test passes a list of labels on badly.)
 syncseg_add_test(edmd_params_test SOURCES params_test.cpp LIBS syncseg::edmd LABELS edmd)

@@ -126,6 +126,8 @@ TEST_CASE("checkpoint: rough beads, a thin gap with TC and three species resume 
     INFO(whole.report());
     // What the case is for: kicks drawn, TC acting (on plates: the thin gap's bounces).
     CHECK(whole.counters().pair >= c.min_pairs);
+    CHECK(whole.counters().contact_failures == 0);
+    CHECK(whole.check_invariants().ok());
     CHECK(whole.counters().tc_plate + whole.counters().tc_pair > 0);
     if (c.params.room < 1e-3) CHECK(whole.counters().tc_plate > 0);
 

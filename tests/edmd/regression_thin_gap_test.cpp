@@ -40,6 +40,10 @@ TEST_CASE("regression: beads in a thin gap move with the plates instead of bounc
     INFO(r.report());
     CHECK(r.ok());
     CHECK(sim.counters().ride_starts >= 20);  // every bead ends up carried by a plate
+    CHECK(sim.counters().contact_failures == 0);
+    CHECK(log.backwards == 0);  // what the log collects, asserted
+    CHECK(log.non_finite == 0);
+    CHECK(log.bad_phase == 0);
     // Squeezed in a gap H, a bead's speed relative to the plates is at most sqrt(2 a H),
     // a = g + Γω² bounding the relative acceleration; twice that for rounding's sake.
     const auto& p = sim.params();
