@@ -27,14 +27,10 @@ using syncseg_test::Workspace;
 namespace {
 
 // Species A with ε = 0 against the plates and A, and no TC: pressed contacts overlap.
-// (t = 0.01 is the first invariant check; the checkpoint of t = 0.005 comes before it.)
-const char* kPressedSimulate = R"(name = "pressed"
-[system]
+const char* kPressedBeads = R"([system]
 beads = 40
 box = 8
 tc = 0
-[drive]
-amplitude = 0.005
 [species.A]
 restitution = 0
 [species.B]
@@ -43,73 +39,62 @@ restitution = 0.8
 AA = 0
 AB = 0
 BB = 0.8
-[run]
-t_end = 0.1
-checkpoint_interval = 0.005
-invariant_checks = 0.01
 [output]
 dir = "results"
 )";
 
-// The same beads for a sweep: at f = 50, Γ = 0.2 run 1 (seed 1) passes its checks and run 2
-// (seed 2) fails one (measured 2026-12-18).
-const char* kPressedSweep = R"(name = "pressed_sweep"
-[system]
-beads = 40
-box = 8
-tc = 0
-[species.A]
-restitution = 0
-[species.B]
-restitution = 0.8
-[pairs]
-AA = 0
-AB = 0
-BB = 0.8
+// Riding the bottom plate (Γω² < g): t = 0.01 is the first invariant check, and the
+// checkpoint of t = 0.005 comes before it.
+const std::string kPressedSimulate = std::string(kPressedBeads) + R"([drive]
+amplitude = 0.005
 [run]
 t_end = 0.1
+checkpoint_interval = 0.005
+invariant_checks = 0.01
+)";
+
+// A sweep of the same beads: at f = 50, Γ = 0.2 run 1 (seed 1) passes its checks and run 2
+// (seed 2) fails one (measured 2026-12-18).
+const std::string kPressedSweep = std::string(kPressedBeads) + R"([run]
+t_end = 0.1
 [verdict]
-relabellings = 19
 tile = 2
-[output]
-dir = "results"
+relabellings = 19
 )";
 constexpr const char* kPressedGrid = "--frequencies 50 --amplitudes 0.2 --runs 2 --jobs 1";
 
 // Rough beads, two runs, every observer with its figure: the figures fail with the
 // gnuplot below, after both runs.
 const char* kRoughSimulate = R"(name = "rough"
+[output]
+dir = "results"
+[run]
+t_end = 0.5
+runs = 2
+checkpoint_interval = 0.1
 [system]
 beads = 100
 box = 12
 roughness = 1.0
 seed = 5
-[run]
-t_end = 0.5
-runs = 2
-checkpoint_interval = 0.1
-[observe.snapshots]
-times = [0, 0.25, 0.5]
-[observe.collision_angles]
-bins = 18
+[observe.segregation]
+relabellings = 19
+interval = 0.05
 [observe.plate_phases]
 bins = 36
-[observe.segregation]
-interval = 0.05
-relabellings = 19
-[output]
-dir = "results"
+[observe.collision_angles]
+bins = 18
+[observe.snapshots]
+times = [0, 0.25, 0.5]
 )";
 
-const char* kTinySweep = R"(name = "tiny"
+// A small sweep with its figure (t_end by flag, below).
+const char* kTinySweep = R"([verdict]
+tile = 2
+relabellings = 19
 [system]
 beads = 64
 box = 8
-[run]
-t_end = 0.3
-[verdict]
-relabellings = 19
-tile = 2
 [observe.figure]
 [output]
 dir = "results"
@@ -233,7 +218,7 @@ TEST_CASE("failure path: phase-diagram failing an invariant check exits 1, write
 
 TEST_CASE("failure path: phase-diagram whose figure fails exits 1 with no output; --resume writes a fresh sweep's",
           "[tools][cli]") {
-  constexpr const char* kGrid = "--frequencies 50 --amplitudes 0.1,0.25 --jobs 1";
+  constexpr const char* kGrid = "--frequencies 50 --amplitudes 0.1,0.25 --jobs 1 --t-end 0.3";
   const Workspace fresh("failure_sweep_reference");
   fresh.write("tiny.toml", kTinySweep);
   const Result reference = fresh.run(std::string("phase-diagram tiny.toml -q --no-figures ") + kGrid);

@@ -59,7 +59,7 @@ struct BounceEvent {
   double v_before = 0.0;        ///< bead velocity just before
   double v_after = 0.0;         ///< and just after
   double plate_velocity = 0.0;  ///< the plate's velocity at that instant
-  double time_error = 0.0;      ///< bound on the error of `time`, in periods
+  double time_error = 0.0;      ///< the contact's bracket, periods: see Contact::time_error for what it bounds
 
   double phase() const noexcept { return time.phase(); }
 };
