@@ -304,13 +304,23 @@ t_end = 20
 [output]
 dir = "results"
 )");
-  const auto r = ws.run("phase-diagram fig6.toml -q --no-figures --jobs 2 --frequencies 50 --amplitudes 0.1,0.25");
+  // Three seeds a point (one can flip with a compiler's rounding): every run's verdict, and
+  // the mean ratio clear of the threshold 2 by 3 standard errors (as statistical_test).
+  const auto r =
+      ws.run("phase-diagram fig6.toml -q --no-figures --jobs 2 --frequencies 50 --amplitudes 0.1,0.25 --runs 3");
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   const std::string points = read_all(ws.dir() / "results/phase_diagram.csv");
   const auto verdict = column(points, "verdict");
   CHECK(verdict.at("50,0.1") == "segregated");
   CHECK(verdict.at("50,0.25") == "mixed");
+  const auto segregated_runs = column(points, "segregated_runs");
+  CHECK(segregated_runs.at("50,0.1") == "3");
+  CHECK(segregated_runs.at("50,0.25") == "0");
+  constexpr double kThreshold = 2.0, kSigmas = 3.0;
+  const auto ratio = column(points, "ratio_mean"), ratio_error = column(points, "ratio_error");
+  CHECK(std::stod(ratio.at("50,0.1")) - kThreshold > kSigmas * std::stod(ratio_error.at("50,0.1")));
+  CHECK(kThreshold - std::stod(ratio.at("50,0.25")) > kSigmas * std::stod(ratio_error.at("50,0.25")));
   const auto agrees = column(points, "agrees");
   CHECK(agrees.at("50,0.1") == "yes");
   CHECK(agrees.at("50,0.25") == "yes");
