@@ -8,6 +8,7 @@
 // by breaking load() by hand, 2026-12-18.)
 #include <catch2/catch.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <sstream>

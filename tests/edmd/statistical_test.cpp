@@ -8,9 +8,12 @@
 //  * Fig. 6: at Γ = 0.1 (f = 50) the mixture segregates; at Γ = 0.25 it stays mixed.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "edmd/support.hpp"
