@@ -37,12 +37,14 @@ add_library(syncseg_tools STATIC
   src/io/run_info.cpp
   src/io/csv.cpp
   src/io/xyz.cpp
+  src/io/file.cpp
   src/io/output.cpp
   src/io/gnuplot.cpp
   # scene/: the TOML document, the key schema, and each family of subcommands' scene.
   src/scene/schema.cpp
   src/scene/scene_document.cpp
   src/scene/scene_flags.cpp
+  src/scene/output_location.cpp
   src/scene/bounce_scene.cpp
   src/scene/ps_scene.cpp
   src/scene/simulate_scene.cpp

@@ -211,15 +211,26 @@ AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowR
     return 0.5 * (good + bad);
   };
 
+  // Counted in double: the int count is taken only once the total is known to be bounded.
   const auto probes_in = [&](const GammaInterval& u) {
-    return std::max(2, int(std::ceil((u.high.gamma - u.low.gamma) / probe_step)));
+    return std::max(2.0, std::ceil((u.high.gamma - u.low.gamma) / probe_step));
   };
-  double probes_total = 0.0, probes_done = 0.0;
-  for (const auto& u : windows.unique) probes_total += probes_in(u);
+  double probes_total = 0.0, probes_done = 0.0, widths = 0.0;
+  for (const auto& u : windows.unique) {
+    probes_total += probes_in(u);
+    widths += u.high.gamma - u.low.gamma;
+  }
+  if (probes_total > kMaxAttractorProbes) {
+    std::ostringstream allowed;
+    allowed.precision(3);
+    allowed << ">= " << widths / kMaxAttractorProbes << " (the unique windows' width " << widths << " over at most "
+            << kMaxAttractorProbes << " probes)";
+    throw core::ParameterError("attractor.probe_step", probe_step, allowed.str());
+  }
 
   for (const auto& u : windows.unique) {
     // Probes strictly inside the interval (its ends are where level 2 itself fails).
-    const int n = probes_in(u);
+    const int n = int(probes_in(u));
     std::vector<double> g;
     std::vector<bool> pass;
     std::vector<std::string> why;

@@ -34,7 +34,9 @@ constexpr double kMaxRestitution = 1.0 - 1e-11;
 void OrbitParams::validate() const {
   core::require_in_closed("restitution", restitution, 0.0, kMaxRestitution);
   core::require_positive("gap.H", room);
-  core::require_positive("drive.frequency", frequency);
+  // core's drive check: f > 0 with a finite period (a subnormal f has 1/f = inf, and
+  // `orbit -f 1e-310` searched an infinite period for ever).
+  core::Drive{.amplitude = 0.0, .frequency = frequency}.validate();
   core::require_non_negative("gravity", gravity);
   const double w2 = omega() * omega();
   if (gravity > 0.0 && (1.0 - restitution) * gravity / (w2 * room) < kMinPoleOffset) {

@@ -37,3 +37,5 @@ syncseg_add_test(ps_regression_window_grazing_departure_test
                  SOURCES regression_window_grazing_departure_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
 syncseg_add_test(ps_regression_attractor_resolution_test
                  SOURCES regression_attractor_resolution_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_subnormal_frequency_test
+                 SOURCES regression_subnormal_frequency_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)

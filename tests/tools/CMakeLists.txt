@@ -6,6 +6,7 @@ endif()
 syncseg_add_test(tools_scene_test SOURCES tools_scene_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_csv_test SOURCES tools_csv_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_output_test SOURCES tools_output_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_file_test SOURCES tools_file_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_jobs_test SOURCES tools_jobs_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_regression_integer_range_test SOURCES tools_regression_integer_range_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_regression_checkpoint_appended_test SOURCES tools_regression_checkpoint_appended_test.cpp LIBS syncseg_tools)
@@ -35,6 +36,23 @@ add_dependencies(tools_simulate_test syncseg)
 syncseg_add_test(tools_phase_diagram_test SOURCES tools_phase_diagram_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_test syncseg)
+
+# Regression: a PNG cut by a full disk fails the run (a tmpfs in a mount namespace of the
+# run's own; skipped, exit 77, where none can be mounted).
+syncseg_add_test(tools_regression_full_disk_test SOURCES tools_regression_full_disk_test.cpp LIBS syncseg_tools
+                 SKIP_RETURN_CODE 77)
+target_include_directories(tools_regression_full_disk_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_regression_full_disk_test syncseg)
+
+# Regressions of the program end to end (issue 16): one file per fault.
+foreach(regression output_name_length unwritable_output orbit_unresolved_amplitude note_before_error
+                   flag_number_syntax attractor_probe_count gamma_range_resolved
+                   simulate_speed_range segregation_interval)
+  set(test tools_regression_${regression}_test)
+  syncseg_add_test(${test} SOURCES ${test}.cpp LIBS syncseg_tools)
+  target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  add_dependencies(${test} syncseg)
+endforeach()
 
 # The one-way flow between the libraries and between tools' layers, from the #includes.
 add_test(NAME tools_layers_test

@@ -39,6 +39,12 @@ inline bool is_leftover_temporary(const fs::path& p) {
   return !name.empty() && name[0] == '.' && name != syncseg::tools::OutputBatch::kManifestName;
 }
 
+// Every subcommand that writes files, with the flags that make it quick and make it write
+// (for the checks of where outputs go, which come before any work).
+inline const char* const kWritingCommands[] = {"bounce --periods 1", "window --csv", "windows-map", "fig3",
+                                               "simulate --t-end 0.01",
+                                               "phase-diagram --frequencies 50 --amplitudes 0.1"};
+
 struct Result {
   int status = -1;
   std::string out, err;

@@ -6,10 +6,12 @@
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include "syncseg/tools/cli/errors.hpp"
 #include "syncseg/tools/cli/text.hpp"
@@ -41,11 +43,32 @@ bool all_numbers(const std::string& text) {
   return true;
 }
 
+// A number flag's value read as a scene file reads it, by TOML's rules and parser ("50",
+// "-0.5", "1e3", "1_000", "0x10", "inf"; not "016", ".5", "16." or "0x1p4", which CLI11 alone
+// would take), and written back in the decimal form CLI11 reads as the same number.
+std::string as_scene_number(const CLI::Option& option, const std::string& piece, bool integer) {
+  const std::string flag = "--" + option.get_lnames().back();
+  std::optional<toml::table> parsed;
+  try {
+    parsed = toml::parse("v = " + piece);
+  } catch (const toml::parse_error&) {
+  }
+  const toml::node* value = parsed && parsed->size() == 1 ? parsed->get("v") : nullptr;
+  if (value && value->is_integer()) return std::to_string(value->as_integer()->get());
+  if (value && value->is_floating_point() && !integer) return fmt::format("{}", value->as_floating_point()->get());
+  // Worded as a scene's value is ("<origin>: ..."), the flag being the origin.
+  throw InputError(fmt::format("{}: {} is not {} as a scene file writes one (TOML's syntax, e.g. {})", flag, piece,
+                               integer ? "an integer" : "a number",
+                               integer ? "100, -3, 1_000, 0x10" : "50, -0.5, 1e3, 1_000, inf"));
+}
+
 // What CLI11 lets through or words badly: an empty value ("--gamma ''" or "--gamma=") would
 // convert to 0, an unknown subcommand is reported as a missing one, and a comma-separated
 // list drops its empty items ("--amplitudes 0.1,,0.2" read as two) and concatenates a
-// repeated flag ("--sizes 1e3 --sizes 1e4" read as one list of two).
-void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
+// repeated flag ("--sizes 1e3 --sizes 1e4" read as one list of two). Returns the arguments
+// with every number flag's value as as_scene_number reads it.
+std::vector<std::string> check_arguments(const CLI::App& app, int argc, const char* const* argv) {
+  std::vector<std::string> args(argv, argv + argc);
   const CLI::App* current = &app;  // the subcommand whose flags follow
   std::vector<const CLI::Option*> lists_seen;
   int list_value_at = -1;  // the argument that was a list flag's value
@@ -93,6 +116,8 @@ void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
                                        app.get_name(), flag, value, i + 1));
     }
     const bool integer = type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0;
+    const bool number = integer || type.rfind("FLOAT", 0) == 0;
+    std::vector<std::string> read_as;
     for (const std::string& piece : split(value, ',')) {  // lists are comma-separated
       if (underflows_to_zero(piece))
         throw InputError(fmt::format("{}: {} = {} underflows to 0 in double precision (allowed: 0, or a magnitude "
@@ -111,7 +136,9 @@ void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
                                        "range)",
                                        app.get_name(), flag, piece));
       }
+      if (number && is_value) read_as.push_back(as_scene_number(*option, piece, integer));
     }
+    if (number && is_value) args[std::size_t(k)] = (eq == std::string::npos ? "" : flag + "=") + join(read_as, ",");
   }
   if (argc >= 2 && argv[1][0] != '-') {
     std::vector<std::string> names;
@@ -122,6 +149,7 @@ void check_arguments(const CLI::App& app, int argc, const char* const* argv) {
                                    guess.empty() ? "" : " (did you mean '" + guess + "'?)", join(names)));
     }
   }
+  return args;
 }
 
 // A comma-separated list takes its one token: CLI11 would also take the space-separated
@@ -137,8 +165,10 @@ void one_token_per_list(CLI::App& app) {
 int run_app(CLI::App& app, int argc, const char* const* argv) {
   try {
     one_token_per_list(app);
-    check_arguments(app, argc, argv);
-    app.parse(argc, argv);
+    const std::vector<std::string> args = check_arguments(app, argc, argv);
+    std::vector<const char*> read_as;
+    for (const auto& a : args) read_as.push_back(a.c_str());
+    app.parse(argc, read_as.data());
     return int(ExitCode::Ok);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == int(CLI::ExitCodes::Success)) return app.exit(e);  // --help, --version

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -251,15 +250,7 @@ void run_bounce(const BounceFlags& flags, const Invocation& invocation) {
     plot.t_end = time_of(spec, double(spec.total_periods()));
     for (const auto& s : spec.species) plot.species_names.push_back(s.name);
     plot.beads = figure_samples->take();
-    const std::string png_name = scene.name + ".png";
-    const std::filesystem::path script = f.keep_script ? batch.stage(scene.name + ".gp") : batch.scratch(scene.name + ".gp");
-    const std::filesystem::path png = batch.stage(png_name);
-    {
-      std::ofstream out(script);
-      out << altitude_plot_script(plot, png_name);
-      if (!out) throw RunError("cannot write " + script.string());
-    }
-    run_gnuplot(*gnuplot, script, png, batch.scratch("gnuplot.log"));
+    render_figure(batch, *gnuplot, scene.name, altitude_plot_script(plot, scene.name + ".png"), f.keep_script);
   }
 
   const auto written = batch.commit();

@@ -172,7 +172,7 @@ struct Fig3Scene {
 
 Fig3Scene read_fig3_scene(const SceneDocument& doc, bool no_figure) {
   Fig3Scene scene;
-  scene.name = ps_scene_name(doc, "fig3");
+  scene.name = scene_name(doc, "fig3");
   const ps::OrbitParams base = read_orbit_params(doc);
   const auto species = read_ps_species(doc, base);
   if (species.size() != 1)
@@ -194,14 +194,17 @@ Fig3Scene read_fig3_scene(const SceneDocument& doc, bool no_figure) {
   h.velocity_span = doc.number("histogram.velocity_span");
   h.seed = std::uint64_t(doc.integer("histogram.seed"));
   doc.validate_with([&] { h.validate(); });
+  // The engine runs at every Γ of the histogram: core refuses one beyond 2^32 H, which would
+  // fail mid-run (histogram.gamma_high = 1e300 was an internal error).
+  doc.validate_with([&] { core::require_resolved_gap(h.gamma_high, scene.params.room); },
+                    {{"drive.amplitude", "histogram.gamma_high"}});
   if (double(h.gamma_steps) * double(h.beads) * double(h.transient_periods + h.record_periods) > 1e10)
     doc.fail("histogram", "gamma_steps x beads x (transient + record) periods is out of range: allowed at most 1e10");
   scene.tolerance = doc.number("histogram.single_phase_tolerance");
-  scene.window = read_window_options(doc);
+  scene.window = read_window_options(doc, scene.params.room);
   scene.attractor = read_attractor_request(doc);
   if (doc.has("observe.figure") && !no_figure) scene.gnuplot = require_gnuplot(doc, "observe.figure");
-  const std::string dir = doc.string("output.dir");
-  scene.output_dir = dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(dir);
+  scene.output_dir = scene_output_dir(doc, scene.name);
   return scene;
 }
 

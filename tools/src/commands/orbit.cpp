@@ -127,10 +127,15 @@ void run_orbit(const OrbitFlags& flags, const Invocation& /*invocation*/) {
   }
   SceneDocument doc = load_scene(flags.scene, orbit_scene_schema(), flags.keys);
 
-  const std::string name = ps_scene_name(doc, "orbit");
+  const std::string name = scene_name(doc, "orbit");
   const ps::OrbitParams base = read_orbit_params(doc);
   const double gamma = doc.number("drive.amplitude");
-  doc.validate_with([&] { core::require_non_negative("drive.amplitude", gamma); });
+  // Beyond 2^32 H the flight between the plates is not resolved in double precision: the
+  // family evaluations lose the gap in Γ's rounding (1e16 found no orbit and blamed the fold).
+  doc.validate_with([&] {
+    core::require_non_negative("drive.amplitude", gamma);
+    core::require_resolved_gap(gamma, base.room);
+  });
   const auto species = read_ps_species(doc, base);
   ps::OrbitSolverOptions options;
   options.grid = int(doc.integer("solver.grid"));

@@ -585,7 +585,7 @@ Sweep read_sweep(const SceneDocument& doc, const PhaseFlags& flags) {
                                                 {"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
                                                 {"restitution", "species." + s.name + ".restitution"}});
     }
-  const ps::WindowOptions& window_options = sweep.window = read_window_options(doc);
+  const ps::WindowOptions& window_options = sweep.window = read_window_options(doc, base.room, "system.H");
   // The windows are searched in [gamma_low, gamma_high] only: a grid amplitude outside would
   // be classified against clipped windows. Γ = 0 (no drive, no PS) is exact.
   for (std::size_t j = 0; j < given_a.size(); ++j) {
@@ -657,6 +657,7 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& result
     if (scene.write_checkpoints)
       note_checkpoint_replaced(scene.checkpoint, CheckpointKind::PhaseDiagram, "use --resume to reuse its runs");
   }
+  for (const auto& note : scene.notes) std::cerr << note << "\n";  // every check has passed: a bad input gives one line
   std::vector<Task>& todo = out.todo;
   std::size_t& reused = out.reused;
   for (const double f : sweep.frequencies)
@@ -828,7 +829,6 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   const SceneDocument doc = load_scene(flags.scene, *schema, flags.keys, flags.observe, kOutputs);
   const Sweep sweep = read_sweep(doc, flags);
   const SimulateScene& scene = sweep.scene;
-  for (const auto& note : scene.notes) std::cerr << note << "\n";  // every check has passed
 
   // First (about a second): a bad window search fails before the runs, not after them.
   const auto tp = Clock::now();

@@ -294,15 +294,15 @@ void run_window(const WindowFlags& flags, const Invocation& invocation) {
   SceneDocument doc = load_scene(flags.scene, window_scene_schema(), flags.keys);
 
   WindowRun run;
-  run.name = ps_scene_name(doc, "window");
+  run.name = scene_name(doc, "window");
   run.description = doc.string("description");
   run.base = read_orbit_params(doc);
   const auto species = read_ps_species(doc, run.base);
-  run.options = read_window_options(doc);
+  run.options = read_window_options(doc, run.base.room);
   run.attractor = read_attractor_request(doc);
   const bool csv = doc.boolean("output.csv");
-  const std::string dir = doc.string("output.dir");
-  const std::filesystem::path output_dir = dir.empty() ? std::filesystem::path("out") / run.name : std::filesystem::path(dir);
+  // Checked before the search, as every output folder is, but only when something is written.
+  const std::filesystem::path output_dir = csv ? scene_output_dir(doc, run.name) : std::filesystem::path();
 
   const double steps = double(species.size()) * (run.attractor.enabled ? 2.0 : 1.0);
   Progress progress("window " + run.name, steps, "steps", ProgressOptions{.quiet = flags.quiet});

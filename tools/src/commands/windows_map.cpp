@@ -423,7 +423,7 @@ void run_map(const MapFlags& flags, const Invocation& invocation) {
   }
   SceneDocument doc = load_scene(flags.scene, map_scene_schema(), flags.keys, flags.observe, kObservables);
 
-  const std::string name = ps_scene_name(doc, "windows_map");
+  const std::string name = scene_name(doc, "windows_map");
   const ps::OrbitParams base = read_orbit_params(doc);
   const auto species = read_ps_species(doc, base);
   const AxisSpec axis = read_axis(doc, base);
@@ -437,15 +437,18 @@ void run_map(const MapFlags& flags, const Invocation& invocation) {
       (axis.axis == ps::MapAxis::Frequency ? p.frequency : axis.axis == ps::MapAxis::Room ? p.room : p.gravity) = x;
       doc.validate_with([&] { p.validate(); });
     }
-  const ps::WindowOptions options = read_window_options(doc);
+  // An H axis replaces gap.H: the smallest H it takes bounds the search.
+  const bool room_axis = axis.axis == ps::MapAxis::Room && !axis.values.empty();
+  const double smallest_room = room_axis ? *std::min_element(axis.values.begin(), axis.values.end()) : base.room;
+  const ps::WindowOptions options =
+      read_window_options(doc, smallest_room, room_axis ? "the axis' smallest H" : "gap.H");
   const bool figure = doc.has("observe.figure");
   const bool closed = doc.has("observe.closed_form_error");
   const bool closed_png = closed && doc.boolean("observe.closed_form_error.png");
   std::optional<std::filesystem::path> gnuplot;
   if (figure) gnuplot = require_gnuplot(doc, "observe.figure");
   if (closed_png) gnuplot = require_gnuplot(doc, "observe.closed_form_error");
-  const std::string dir = doc.string("output.dir");
-  const std::filesystem::path output_dir = dir.empty() ? std::filesystem::path("out") / name : std::filesystem::path(dir);
+  const std::filesystem::path output_dir = scene_output_dir(doc, name);
 
   std::vector<ps::SpeciesSpec> spec;
   for (const auto& s : species) spec.push_back({s.name, s.restitution});

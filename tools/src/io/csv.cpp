@@ -80,10 +80,16 @@ void CsvWriter::write_line() {
 
 void CsvWriter::close() {
   if (!file_) return;
-  const bool failed = std::ferror(file_) != 0;
-  const int closed = std::fclose(file_);
+  // Each step's errno is kept: the flush is where a full disk shows (the rows sit in the buffer).
+  const bool flushed = std::fflush(file_) == 0 && std::ferror(file_) == 0;
+  const int flush_error = errno;
+  const bool closed = std::fclose(file_) == 0;
+  const int close_error = errno;
   file_ = nullptr;
-  if (failed || closed != 0) throw RunError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+  if (!flushed || !closed) {
+    const int error = flushed ? close_error : flush_error;
+    throw RunError(fmt::format("cannot write {}: {}", path_.string(), std::strerror(error)));
+  }
 }
 
 }  // namespace syncseg::tools

@@ -15,6 +15,7 @@
 
 #include "syncseg/tools/cli/errors.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/io/file.hpp"
 
 extern char** environ;
 
@@ -63,8 +64,18 @@ void run_gnuplot(const std::filesystem::path& gnuplot, const std::filesystem::pa
 
   const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   std::error_code ec;
-  const bool wrote = std::filesystem::exists(output, ec) && std::filesystem::file_size(output, ec) > 0;
-  if (ok && wrote) return;
+  const std::uintmax_t size = std::filesystem::file_size(output, ec);
+  const auto cause = [&] {
+    const auto why = write_failure_cause(output.parent_path().empty() ? "." : output.parent_path(), ec ? 0 : size);
+    return why ? ": " + *why : std::string();
+  };
+  if (ok) {
+    // gnuplot exits 0 although its image could not be written whole (a full disk): only the
+    // file itself says whether it is.
+    const auto defect = ec ? std::optional<std::string>("not written") : figure_defect(output);
+    if (!defect) return;
+    throw RunError(fmt::format("cannot write {}{} (gnuplot's image: {})", output.string(), cause(), *defect));
+  }
   // gnuplot's first complaint, for a one-line message.
   std::string first;
   std::ifstream in(log);
@@ -73,10 +84,17 @@ void run_gnuplot(const std::filesystem::path& gnuplot, const std::filesystem::pa
       first = line;
       if (line.find("rror") != std::string::npos || line.find("line") != std::string::npos) break;
     }
-  const std::string why = !WIFEXITED(status) ? "killed by a signal"
-                          : ok                ? "no image written"
-                                              : fmt::format("exit status {}", WEXITSTATUS(status));
-  throw RunError(fmt::format("gnuplot failed ({}){}", why, first.empty() ? "" : ": " + first));
+  const std::string why =
+      !WIFEXITED(status) ? "killed by a signal" : fmt::format("exit status {}", WEXITSTATUS(status));
+  throw RunError(fmt::format("gnuplot failed ({}){}{}", why, first.empty() ? "" : ": " + first, cause()));
+}
+
+void render_figure(OutputBatch& batch, const std::filesystem::path& gnuplot, const std::string& base,
+                   const std::string& script, bool keep_script) {
+  const std::filesystem::path script_path = keep_script ? batch.stage(base + ".gp") : batch.scratch(base + ".gp");
+  const std::filesystem::path png = batch.stage(base + ".png");
+  write_file(script_path, script);
+  run_gnuplot(gnuplot, script_path, png, batch.scratch(base + ".gnuplot.log"));
 }
 
 }  // namespace syncseg::tools

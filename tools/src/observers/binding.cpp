@@ -1,6 +1,5 @@
 #include "syncseg/tools/observers/binding.hpp"
 
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -8,6 +7,8 @@
 
 #include "syncseg/tools/cli/errors.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/io/file.hpp"
+#include "syncseg/tools/io/gnuplot.hpp"
 #include "syncseg/tools/scene/scene_keys.hpp"
 
 namespace syncseg::tools {
@@ -19,11 +20,7 @@ Metadata OutputContext::with_columns(const std::string& columns) const {
 }
 
 void OutputContext::write_text(const std::string& name, const std::string& text) const {
-  const std::filesystem::path path = batch.stage(name);
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw RunError("cannot write " + path.string());
+  write_file(batch.stage(name), text);
 }
 
 bool OutputContext::nothing_to_plot(const FigureRequestOptions& fig, const std::string& base, bool has_data,

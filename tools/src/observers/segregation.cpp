@@ -247,6 +247,13 @@ Request read_request(const SceneDocument& doc, const SimulateScene& scene, bool 
   if (o.start > scene.t_end)
     doc.fail(key("start"), fmt::format("key '{}' = {} is out of range: allowed <= run.t_end = {}", key("start"),
                                        format_number(o.start), format_number(scene.t_end)));
+  // Each sample visits every bead and relabels them M times: more than a million per run is a
+  // typo, as for run.invariant_checks (an interval of 1e-300 added nothing to t, for ever).
+  constexpr double kMaxSamplesPerRun = 1e6;
+  if ((o.end - o.start) / o.interval > kMaxSamplesPerRun)
+    doc.fail_out_of_range(key("interval"), format_number(o.interval),
+                          fmt::format(">= (run.t_end - {}) / 1e6 = {:.3g} (at most a million samples per run)",
+                                      key("start"), (o.end - o.start) / kMaxSamplesPerRun));
   return r;
 }
 

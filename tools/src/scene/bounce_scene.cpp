@@ -7,6 +7,7 @@
 
 #include "syncseg/tools/cli/errors.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/scene/output_location.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -119,12 +120,6 @@ TableSpec make_schema() {
   return root;
 }
 
-bool valid_file_name(const std::string& name) {
-  return !name.empty() && name != "." && name != ".." && std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-  });
-}
-
 }  // namespace
 
 const TableSpec& bounce_scene_schema() {
@@ -135,16 +130,7 @@ const TableSpec& bounce_scene_schema() {
 BounceScene read_bounce_scene(const SceneDocument& doc) {
   BounceScene scene;
   scene.file = doc.file();
-  scene.name = doc.string("name");
-  if (scene.name.empty()) {
-    // Derived from the file name: made safe rather than rejected, since the user never wrote it.
-    scene.name = doc.file().empty() ? "bounce" : doc.file().stem().string();
-    for (char& c : scene.name)
-      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') c = '_';
-  }
-  if (!valid_file_name(scene.name))
-    doc.fail("name", fmt::format("key 'name' = \"{}\" is out of range: allowed letters, digits, '_', '-' and '.', not \".\" or \"..\" "
-                                 "(it names files)", scene.name));
+  scene.name = scene_name(doc, "bounce");
   scene.description = doc.string("description");
 
   core::EnsembleSpec& e = scene.ensemble;
@@ -190,8 +176,7 @@ BounceScene read_bounce_scene(const SceneDocument& doc) {
     f.title = doc.string("observe.figure.title");
     scene.figure = f;
   }
-  const std::string dir = doc.string("output.dir");
-  scene.output_dir = dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(dir);
+  scene.output_dir = scene_output_dir(doc, scene.name);
   return scene;
 }
 

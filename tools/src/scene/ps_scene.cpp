@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cmath>
 #include <complex>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -17,12 +16,6 @@
 
 namespace syncseg::tools {
 namespace {
-
-bool valid_file_name(const std::string& name) {
-  return !name.empty() && name != "." && name != ".." && std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-  });
-}
 
 // ps's parameter names → the attractor table's keys.
 const std::map<std::string, std::string>& attractor_keys() {
@@ -147,19 +140,6 @@ TableSpec ps_output_table(bool csv_switch) {
 
 // ---- reading -------------------------------------------------------------------------
 
-std::string ps_scene_name(const SceneDocument& doc, const std::string& fallback) {
-  std::string name = doc.string("name");
-  if (name.empty()) {
-    name = doc.file().empty() ? fallback : doc.file().stem().string();
-    for (char& c : name)
-      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') c = '_';
-  }
-  if (!valid_file_name(name))
-    doc.fail("name", fmt::format("key 'name' = \"{}\" is out of range: allowed letters, digits, '_', '-' and '.', not \".\" or \"..\" "
-                                 "(it names files)", name));
-  return name;
-}
-
 ps::OrbitParams read_orbit_params(const SceneDocument& doc) {
   ps::OrbitParams p;
   p.frequency = doc.number("drive.frequency");
@@ -185,7 +165,7 @@ std::vector<PsSpecies> read_ps_species(const SceneDocument& doc, const ps::Orbit
   return out;
 }
 
-ps::WindowOptions read_window_options(const SceneDocument& doc) {
+ps::WindowOptions read_window_options(const SceneDocument& doc, double room, const std::string& room_key) {
   ps::WindowOptions w;
   w.gamma_low = doc.number("window.gamma_low");
   w.gamma_high = doc.number("window.gamma_high");
@@ -193,6 +173,14 @@ ps::WindowOptions read_window_options(const SceneDocument& doc) {
   w.max_gamma_step = doc.number("window.max_gamma_step");
   w.parameter_tolerance = doc.number("window.parameter_tolerance");
   doc.validate_with([&] { w.validate(); });
+  // The search solves for orbits up to twice gamma_high (windows.cpp); each is checked by core
+  // at its Γ, which would fail mid-run (gap.H = 1e-300 was an internal error).
+  const double reach = core::kMaxAmplitudeOverRoom * room / 2.0;
+  if (w.gamma_high > reach)
+    doc.fail_out_of_range("window.gamma_high", format_number(w.gamma_high),
+                          fmt::format("<= 2^31 x {} = {:.6g} (the search reaches 2 x gamma_high, and beyond 2^32 x H "
+                                      "double precision cannot resolve a bead's place in the gap)",
+                                      room_key, reach));
   return w;
 }
 
@@ -215,6 +203,14 @@ AttractorRequest read_attractor_request(const SceneDocument& doc) {
   // The windows lie below window.gamma_high, and the bisection narrows an end to one ulp of
   // Γ at best: a finer resolution could never be met (1e-17 ran for ever).
   const double high = doc.number("window.gamma_high");
+  // The unique windows lie within the searched range: at most its width to probe.
+  const double widest = high - doc.number("window.gamma_low");
+  if (a.enabled && widest / a.probe_step > ps::kMaxAttractorProbes)
+    doc.fail_out_of_range("attractor.probe_step", format_number(a.probe_step),
+                          fmt::format(">= {:.3g} (window.gamma_high - window.gamma_low = {} over at most {:.0e} "
+                                      "probes, each a basin check)",
+                                      widest / ps::kMaxAttractorProbes, format_number(widest),
+                                      ps::kMaxAttractorProbes));
   const double finest = std::nextafter(high, std::numeric_limits<double>::infinity()) - high;
   if (a.resolution < finest)
     doc.fail_out_of_range("attractor.resolution", format_number(a.resolution),
@@ -250,18 +246,6 @@ std::filesystem::path require_gnuplot(const SceneDocument& doc, const std::strin
     doc.fail(table, fmt::format("[{}] needs gnuplot, which is not on PATH (install gnuplot-nox, or drop the figure)",
                                 table));
   return *gnuplot;
-}
-
-void render_figure(OutputBatch& batch, const std::filesystem::path& gnuplot, const std::string& base,
-                   const std::string& script, bool keep_script) {
-  const std::filesystem::path script_path = keep_script ? batch.stage(base + ".gp") : batch.scratch(base + ".gp");
-  const std::filesystem::path png = batch.stage(base + ".png");
-  {
-    std::ofstream out(script_path);
-    out << script;
-    if (!out) throw RunError("cannot write " + script_path.string());
-  }
-  run_gnuplot(gnuplot, script_path, png, batch.scratch(base + ".gnuplot.log"));
 }
 
 std::string figure_preamble(const FigureOptions& figure, const std::string& default_output, const std::string& title) {

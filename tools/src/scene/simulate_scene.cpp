@@ -1,11 +1,7 @@
 #include "syncseg/tools/scene/simulate_scene.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -16,6 +12,7 @@
 
 #include "syncseg/tools/cli/errors.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/scene/output_location.hpp"
 #include "syncseg/tools/scene/scene_keys.hpp"
 
 namespace syncseg::tools {
@@ -58,13 +55,16 @@ TableSpec make_schema(const std::vector<std::string>& species, SceneFlavour flav
                      "g (980: time unit = s for 1 cm beads)", true),
           number_key("tc", paper.tc, Range::at_least(0), "time units",
                      "TC model (Luding & McNamara): a collision within tc of a bead's previous one is elastic", true),
-          number_key("roughness", paper.roughness, Range::at_least(0), speed_unit,
-                     "standard deviation of a Gaussian tangential kick at each bead-bead collision (0: smooth)", true),
+          // Bounded as initial_speed is, and checked here (core checks only >= 0): kicks of 1e300
+          // made the collisions' times collapse, and the run never advanced.
+          number_key("roughness", paper.roughness, Range::between(0, 1e6), speed_unit,
+                     "standard deviation of a Gaussian tangential kick at each bead-bead collision (0: smooth)"),
           integer_key("seed", std::int64_t(paper.seed), Range::between(0, 9.007199254740992e15), "",
                       "placement, velocities and kicks of the first run; run k (0-based) uses seed + k"),
-          // As bounce's initial.speed: beyond 1e6 a flight is shorter than the clock resolves.
+          // As bounce's initial.speed: beyond 1e6 a flight is shorter than the clock resolves. The
+          // schema checks the range (core checks only >= 0: 1e300 was taken, and never advanced).
           number_key("initial_speed", paper.initial_speed, Range::between(0, 1e6), speed_unit,
-                     "initial velocity components uniform in [-initial_speed, initial_speed]", true),
+                     "initial velocity components uniform in [-initial_speed, initial_speed]"),
       });
 
   TableSpec drive = table_spec("drive", "the plates' sinusoidal drive: bottom at Gamma sin(2 pi f t), top at h + that",
@@ -312,16 +312,10 @@ void read_run(const SceneDocument& doc, bool sweep, SimulateScene& scene) {
     // Found before the run, not at its first checkpoint: the nearest existing folder on the
     // way must be a folder we may write in (nothing is created here).
     std::error_code ec;
-    std::filesystem::path up = std::filesystem::absolute(scene.checkpoint, ec).parent_path();
-    while (!up.empty() && !std::filesystem::exists(up, ec) && up != up.parent_path()) up = up.parent_path();
     const char* key = ck.empty() ? "output.dir" : "run.checkpoint";
     const std::string value = ck.empty() ? scene.output_dir.string() : ck;
-    if (!std::filesystem::is_directory(up, ec))
-      doc.fail(key, fmt::format("key '{}' = \"{}\": the checkpoint cannot be written there ({} is not a folder)", key,
-                                value, up.string()));
-    if (::access(up.c_str(), W_OK) != 0)
-      doc.fail(key, fmt::format("key '{}' = \"{}\": the checkpoint cannot be written there ({}: {})", key, value,
-                                up.string(), std::strerror(errno)));
+    if (const auto why = unwritable_reason(std::filesystem::absolute(scene.checkpoint, ec).parent_path()))
+      doc.fail(key, fmt::format("key '{}' = \"{}\": the checkpoint cannot be written there ({})", key, value, *why));
   }
   const double ic = doc.number("run.invariant_checks");
   scene.invariant_interval = ic > 0.0 ? ic : scene.t_end / 10.0;
@@ -431,10 +425,9 @@ SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour
   const bool sweep = flavour == SceneFlavour::PhaseDiagram;
   SimulateScene scene;
   scene.file = doc.file();
-  scene.name = ps_scene_name(doc, sweep ? "phase_diagram" : "simulate");
+  scene.name = scene_name(doc, sweep ? "phase_diagram" : "simulate");
   scene.description = doc.string("description");
-  const std::string dir = doc.string("output.dir");
-  scene.output_dir = dir.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(dir);
+  scene.output_dir = scene_output_dir(doc, scene.name);
 
   edmd::SystemParams& p = scene.system;
   p = edmd::paper_bilayer();

@@ -67,13 +67,18 @@ struct AttractorWindow {
   std::string report() const;
 };
 
+/// The most probes unique_attractor_window makes: a million basin checks is hours of work,
+/// more is a typo (a probe_step of 1e-300 overflowed the probe count's int and ran 2 probes).
+inline constexpr double kMaxAttractorProbes = 1e6;
+
 /// Level 3: within each unique-period-1 interval, where the basin check passes. The
 /// interval is probed every `probe_step` in Γ (the attractor set can have holes: riding or
 /// longer-period attractors appear in narrow Γ ranges, so the probe must be fine), then every
 /// pass/fail change is bisected to `resolution` (absolute, in Γ). Holes narrower than the
 /// probe step can be missed; the report says so. `progress` (may be empty) is called with the
 /// fraction of the probes done (the bisections after them are a few checks each); it must not
-/// throw.
+/// throw. ParameterError("attractor.probe_step") when the intervals would take more than
+/// kMaxAttractorProbes probes.
 AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowReport& windows,
                                         const BasinOptions& basin = {}, double probe_step = 2e-3,
                                         double resolution = 2.5e-4,

@@ -32,6 +32,7 @@
 #include "syncseg/tools/commands/commands.hpp"
 #include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/scene/output_location.hpp"
 
 namespace syncseg::tools {
 namespace {
@@ -332,6 +333,7 @@ void write_csv(const std::filesystem::path& path, const BenchFlags& flags, const
 }
 
 void run_bench_core(BenchFlags flags, const Invocation& invocation) {
+  if (!flags.csv.empty()) check_output_file("--csv", flags.csv);  // before minutes of measuring
   if (flags.quick) {
     // Short defaults; explicit flags still win.
     if (flags.configurations_opt->count() == 0) flags.configurations = 100;

@@ -41,6 +41,7 @@
 #include "syncseg/tools/commands/commands.hpp"
 #include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/scene/output_location.hpp"
 #include "syncseg/tools/io/run_info.hpp"
 
 namespace syncseg::tools {
@@ -392,6 +393,7 @@ void write_csv(const std::filesystem::path& path, const BenchEdmdFlags& flags, c
 }
 
 void run_bench_edmd(BenchEdmdFlags flags, const Invocation& invocation) {
+  if (!flags.csv.empty()) check_output_file("--csv", flags.csv);  // before minutes of measuring
   if (flags.sizes_opt->count() == 0) {
     flags.sizes = flags.quick ? std::vector<double>{1000, 3162, 10000, 32000, 100000}
                               : std::vector<double>{1000, 3162, 10000, 32000, 108000, 316228, 1000000};

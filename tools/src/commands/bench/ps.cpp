@@ -34,6 +34,7 @@
 #include "syncseg/tools/commands/commands.hpp"
 #include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/scene/output_location.hpp"
 #include "syncseg/tools/io/run_info.hpp"
 #include "syncseg/tools/scene/ps_scene.hpp"
 
@@ -302,6 +303,7 @@ void write_csv(const BenchPsFlags& flags, const Invocation& invocation, const st
 }
 
 void run_bench_ps(BenchPsFlags flags, const Invocation& invocation) {
+  if (!flags.csv.empty()) check_output_file("--csv", flags.csv);  // before minutes of measuring
   check_flags(flags);
   const ps::OrbitParams paper;  // H = 0.5, f = 50, g = 980
   const std::vector<ps::SpeciesSpec> species = {{"A", 0.5}, {"B", 0.8}};

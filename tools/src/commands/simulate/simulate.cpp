@@ -311,7 +311,6 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
   SimulateSetup setup = read_simulate(doc);
   const SimulateScene& scene = setup.scene;
   SceneObservers& observers = setup.observers;
-  for (const auto& note : scene.notes) std::cerr << note << "\n";
 
   std::optional<fs::path> gnuplot;
   if (observers.any_figure() && !flags.no_figures) {
@@ -333,6 +332,7 @@ void run_simulate(const SimulateFlags& flags, const Invocation& invocation) {
       note_checkpoint_replaced(scene.checkpoint, CheckpointKind::Simulate, "use --resume to continue it");
   }
 
+  for (const auto& note : scene.notes) std::cerr << note << "\n";  // every check has passed: a bad input gives one line
   const RunTotals totals = run_all(scene, observers, state, std::move(simulation_blob), flags.quiet);
 
   Metadata metadata = run_metadata(invocation, scene.file.string());

@@ -30,6 +30,9 @@ class OutputBatch {
   /// not write, are never touched.
   void track_as(std::string producer);
   static constexpr const char* kManifestName = ".syncseg-outputs";
+  /// The most bytes a batch's hidden temporary adds to a file's name: ".<name>.scratch.tmp-<pid>",
+  /// the pid up to 7 digits (Linux's largest pid_max, 2^22).
+  static constexpr std::size_t kTemporaryNameOverhead = 1 + 8 + 5 + 7;
 
   /// Rename every staged file into place; returns the final paths in staging order.
   std::vector<std::filesystem::path> commit();

@@ -15,8 +15,10 @@
 #include "syncseg/ps_analysis/basin.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
+#include "syncseg/tools/io/gnuplot.hpp"  // render_figure, for the figures of every subcommand
 #include "syncseg/tools/io/json.hpp"
 #include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/scene/output_location.hpp"
 #include "syncseg/tools/scene/scene_document.hpp"
 #include "syncseg/tools/scene/scene_flags.hpp"
 #include "syncseg/tools/scene/scene_keys.hpp"
@@ -47,14 +49,15 @@ struct PsSpecies {
   double restitution = 0.5;
 };
 
-/// The scene's name ("name", else the file's stem, else `fallback`), safe as a file name.
-std::string ps_scene_name(const SceneDocument& doc, const std::string& fallback);
 /// ε of every species; each species' parameters are validated by ps (OrbitParams::validate).
 std::vector<PsSpecies> read_ps_species(const SceneDocument& doc, const ps::OrbitParams& base);
 /// f, H, g (restitution left at its default); validated, errors at the scene key.
 ps::OrbitParams read_orbit_params(const SceneDocument& doc);
 ps::OrbitParams with_restitution(ps::OrbitParams params, double restitution);
-ps::WindowOptions read_window_options(const SceneDocument& doc);
+/// The [window] search options; InputError at window.gamma_high when the search, which reaches
+/// orbits up to 2 x gamma_high, would go beyond what double precision resolves against the
+/// smallest gap searched, `room` (core::kMaxAmplitudeOverRoom x H; `room_key` names H).
+ps::WindowOptions read_window_options(const SceneDocument& doc, double room, const std::string& room_key = "gap.H");
 
 struct AttractorRequest {
   bool enabled = true;
@@ -79,11 +82,6 @@ FigureOptions read_figure_options(const SceneDocument& doc, const std::string& t
 
 /// gnuplot on PATH; otherwise InputError at `table` (the figure's scene table).
 std::filesystem::path require_gnuplot(const SceneDocument& doc, const std::string& table);
-
-/// Write `script` (it draws to the gnuplot variable `outfile`) and run gnuplot on it:
-/// stages <base>.png, and <base>.gp when `keep_script`.
-void render_figure(OutputBatch& batch, const std::filesystem::path& gnuplot, const std::string& base,
-                   const std::string& script, bool keep_script);
 
 /// The first lines of every figure script: terminal, output, title.
 std::string figure_preamble(const FigureOptions& figure, const std::string& default_output, const std::string& title);
