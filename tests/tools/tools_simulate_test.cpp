@@ -394,12 +394,13 @@ TEST_CASE("simulate: intervals too short to run, and a checkpoint never or nowhe
   const Result keep = ws.run("simulate nock.toml -q --keep-checkpoint");
   CHECK(keep.status == 2);
   CHECK_THAT(keep.err, StartsWith("--keep-checkpoint: key 'run.keep_checkpoint' = true needs run.checkpoints = true"));
-  // A checkpoint folder that cannot exist (below a file) is found before the run, by key.
+  // A checkpoint folder that cannot exist (below a file) is found before the run, by key (the
+  // output folder's own check, which every writing subcommand makes, comes first).
   ws.write("plain.txt", "a file, not a folder");
   ws.write("on.toml", "[system]\nbeads = 100\nbox = 12\n[run]\nt_end = 0.1\n");
   const Result below = ws.run("simulate on.toml -q --out plain.txt/results");
   CHECK(below.status == 2);
-  CHECK_THAT(below.err, StartsWith("--out: key 'output.dir' = \"plain.txt/results\": the checkpoint cannot be written"));
+  CHECK_THAT(below.err, StartsWith("--out: key 'output.dir' = \"plain.txt/results\": the outputs cannot be written"));
   ws.write("ck.toml", "[system]\nbeads = 100\nbox = 12\n[run]\nt_end = 0.1\ncheckpoint = \"plain.txt/ck.bin\"\n");
   const Result ck = ws.run("simulate ck.toml -q");
   CHECK(ck.status == 2);
