@@ -43,3 +43,5 @@ syncseg_add_test(ps_regression_window_error_bound_test
                  SOURCES regression_window_error_bound_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
 syncseg_add_test(ps_regression_unique_end_kind_test
                  SOURCES regression_unique_end_kind_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_subnormal_frequency_test
+                 SOURCES regression_subnormal_frequency_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)

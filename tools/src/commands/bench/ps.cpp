@@ -34,6 +34,7 @@
 #include "syncseg/tools/commands/commands.hpp"
 #include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/output.hpp"
+#include "syncseg/tools/scene/output_location.hpp"
 #include "syncseg/tools/io/run_info.hpp"
 #include "syncseg/tools/scene/ps_scene.hpp"
 #include "syncseg/tools/run/folder_lock.hpp"
@@ -303,6 +304,7 @@ void write_csv(const BenchPsFlags& flags, const Invocation& invocation, const st
 }
 
 void run_bench_ps(BenchPsFlags flags, const Invocation& invocation) {
+  if (!flags.csv.empty()) check_output_file("--csv", flags.csv);  // before minutes of measuring
   check_flags(flags);
   const auto lock = lock_folder_of(flags.csv, "--csv");  // one run per folder, before any output
   const ps::OrbitParams paper;  // H = 0.5, f = 50, g = 980
