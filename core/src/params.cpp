@@ -59,6 +59,20 @@ void require_resolved_gap(double amplitude, double room) {
                              " (beyond, double precision cannot resolve a bead's place in the gap)");
 }
 
+void require_resolved_fall(double frequency, double room, double gravity) {
+  if (!(gravity > 0.0)) return;
+  const double fall = std::sqrt(2.0 * room / gravity);
+  const double periods = frequency * fall;
+  if (periods < 1.0 / kMaxFallPeriods)
+    throw ParameterError("drive.frequency", frequency,
+                         ">= 2^-32 / sqrt(2 gap.H / g) = " + number(1.0 / (kMaxFallPeriods * fall)) +
+                             " (below, the fall across the gap is shorter than double precision resolves in one period)");
+  if (!(periods <= kMaxFallPeriods))
+    throw ParameterError("gap.H", room,
+                         "<= (g / 2) (2^32 / f)^2 = " + number(0.5 * gravity * std::pow(kMaxFallPeriods / frequency, 2)) +
+                             " (beyond, the fall across the gap spans more plate periods than double precision resolves the phase of)");
+}
+
 void Drive::validate() const {
   require_non_negative("drive.amplitude", amplitude);
   require_positive("drive.frequency", frequency);
@@ -81,6 +95,7 @@ void BeadPlateParams::validate() const {
   require_positive("gap.H", room);
   require_resolved_gap(drive.amplitude, room);
   require_non_negative("gravity", gravity);
+  require_resolved_fall(drive.frequency, room, gravity);
   require_in_closed("restitution", restitution, 0.0, 1.0);
 }
 

@@ -61,6 +61,7 @@ void SystemParams::validate() const {
     drive.validate();
     core::require_positive("gap.H", room);
     core::require_resolved_gap(drive.amplitude, room);
+    core::require_resolved_fall(drive.frequency, room, gravity);
     // Two beads between the plates can be at most H apart vertically; H < 1 keeps the
     // layer single (no bead passes over another), which the 2D cell grid relies on.
     if (!(room < 1.0)) throw core::ParameterError("gap.H", room, "(0, 1): a single layer (h < 2 diameters)");

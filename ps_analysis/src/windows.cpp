@@ -392,7 +392,14 @@ void WindowOptions::validate() const {
   if (!(gamma_high > gamma_low))
     throw core::ParameterError("window.gamma_high", gamma_high, "> window.gamma_low");
   if (grid < 64) throw core::ParameterError("window.grid", grid, ">= 64");
-  core::require_in_closed("window.max_gamma_step", max_gamma_step, 1e-9, 0.5);
+  // The refinement's samples grow as 1 / max_gamma_step (about 10 per branch each, the log of
+  // the Γ range): 1e-5 takes about 8 s a window at the paper's parameters; 1e-9 (the old
+  // lower end) had no result after 120 s and would take about a day.
+  constexpr double kMinGammaStep = 1e-5;
+  if (!(max_gamma_step >= kMinGammaStep && max_gamma_step <= 0.5))
+    throw core::ParameterError("window.max_gamma_step", max_gamma_step,
+                               "[1e-05, 0.5] (the refinement's work grows as 1/max_gamma_step: 1e-5 takes "
+                               "about 8 s a window)");
   core::require_in_closed("window.parameter_tolerance", parameter_tolerance, 1e-17, 1e-6);
 }
 
@@ -515,11 +522,13 @@ WindowReport find_windows(const OrbitParams& params, const WindowOptions& option
       if (other.low.gamma > u.low.gamma) {
         GammaInterval left{u.low, other.low};
         left.high.kind = by_other(other.low.kind);
+        left.high.other_orbit = true;
         next.push_back(left);
       }
       if (other.high.gamma < u.high.gamma) {
         GammaInterval right{other.high, u.high};
         right.low.kind = by_other(other.high.kind);
+        right.low.other_orbit = true;
         next.push_back(right);
       }
     }

@@ -37,6 +37,8 @@ syncseg_add_test(ps_regression_window_grazing_departure_test
                  SOURCES regression_window_grazing_departure_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
 syncseg_add_test(ps_regression_attractor_resolution_test
                  SOURCES regression_attractor_resolution_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
+syncseg_add_test(ps_regression_window_step_work_test
+                 SOURCES regression_window_step_work_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
 syncseg_add_test(ps_precise_reference_test SOURCES precise_reference_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
 syncseg_add_test(ps_window_reference_test SOURCES window_reference_test.cpp LIBS syncseg::ps_analysis LABELS ps_analysis)
 syncseg_add_test(ps_regression_window_error_bound_test

@@ -5,3 +5,4 @@ syncseg_add_test(regression_restitution_ragged_rows SOURCES restitution_ragged_r
 syncseg_add_test(regression_drive_subnormal_frequency SOURCES drive_subnormal_frequency_test.cpp LIBS syncseg::core LABELS regression)
 syncseg_add_test(regression_impact_header_self_contained SOURCES impact_header_self_contained_test.cpp LIBS syncseg::core LABELS regression)
 syncseg_add_test(regression_liftoff_rounding SOURCES liftoff_rounding_test.cpp LIBS syncseg::core LABELS regression)
+syncseg_add_test(regression_unresolved_fall SOURCES unresolved_fall_test.cpp LIBS syncseg::core LABELS regression)

@@ -65,7 +65,7 @@ add_dependencies(tools_regression_full_disk_test syncseg)
 # Regressions of the program end to end (issue 16): one file per fault.
 foreach(regression output_name_length unwritable_output orbit_unresolved_amplitude note_before_error
                    flag_number_syntax attractor_probe_count gamma_range_resolved
-                   simulate_speed_range segregation_interval)
+                   simulate_speed_range segregation_interval unresolved_fall log_axis_range unique_end_orbit)
   set(test tools_regression_${regression}_test)
   syncseg_add_test(${test} SOURCES ${test}.cpp LIBS syncseg_tools)
   target_include_directories(${test} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -105,12 +105,10 @@ struct WindowRun {
 
 std::string relative(double x) { return std::isnan(x) ? "-" : fmt::format("{:+.4g}", x); }
 
-void print_end(const std::string& label, const ps::WindowEnd& e, const ps::OrbitParams& p) {
+void print_end(const std::string& label, const ps::WindowEnd& e, bool high_end, const ps::OrbitParams& p) {
   fmt::print("    {:<22} Γ = {}, Γω²/g = {:.4g}: {}\n", label, gamma_text(e.gamma, e.error),
              peak_acceleration_over_g(p, e.gamma), ps::to_string(e.kind));
-  // At an end where a second stable orbit is born, ps reports that orbit (at its fold).
-  const bool other = e.kind == ps::BoundaryKind::OtherBranchFold;
-  fmt::print("    {:<22}   {}: {}\n", "", other ? "the new orbit" : "orbit", orbit_text(e.orbit, p.period()));
+  fmt::print("    {:<22}   {}: {}\n", "", orbit_label(e, high_end), orbit_text(e.orbit, p.period()));
   fmt::print("    {:<22}   {}\n", "", multipliers_text(e.multipliers, p.period()));
 }
 
@@ -152,12 +150,12 @@ void print_text(const WindowRun& run) {
     fmt::print("    exact/closed - 1: Γ_min vs stable low end {}; Γ_max vs unique high end {}, vs stable high end {}\n",
                relative(r.rel_gamma_min()), relative(r.rel_gamma_max_unique()), relative(r.rel_gamma_max_stable()));
     fmt::print("  window ends (mechanism, orbit and multipliers there):\n");
-    print_end("stable low", w.stable->low, r.params);
-    print_end("stable high", w.stable->high, r.params);
+    print_end("stable low", w.stable->low, false, r.params);
+    print_end("stable high", w.stable->high, true, r.params);
     for (std::size_t k = 0; k < w.unique.size(); ++k) {
       const std::string tag = w.unique.size() == 1 ? "unique" : fmt::format("unique #{}", k + 1);
-      print_end(tag + " low", w.unique[k].low, r.params);
-      print_end(tag + " high", w.unique[k].high, r.params);
+      print_end(tag + " low", w.unique[k].low, false, r.params);
+      print_end(tag + " high", w.unique[k].high, true, r.params);
     }
     fmt::print("  achieved error: {:.2g} in Γ at these ends; {:.2g} over every stable piece (max_error)\n",
                r.window_error(), w.max_error);

@@ -356,7 +356,10 @@ std::string closed_figure_script(const FigureOptions& fig, const std::string& na
       }
     }
   if (clauses.empty()) clauses.push_back("NaN notitle");
-  if (x_max > 0.0) s += fmt::format("set xrange [{}:{}]\n", format_number(x_min / 1.2), format_number(x_max * 1.2));
+  if (x_max > 0.0) {
+    const auto [lo, hi] = log_axis_range(x_min, x_max, 1.2);
+    s += fmt::format("set xrange [{}:{}]\n", format_number(lo), format_number(hi));
+  }
   s += "plot " + join(clauses, ", \\\n     ") + "\n";
   return s;
 }

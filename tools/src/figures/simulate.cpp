@@ -136,8 +136,14 @@ std::string length_script(const FigureOptions& figure, const std::string& defaul
     x_lo = x_lo > 0 ? std::min(x_lo, p.x) : p.x, x_hi = std::max(x_hi, p.x);
     y_lo = y_lo > 0 ? std::min(y_lo, lo > 0 ? lo : p.y) : (lo > 0 ? lo : p.y), y_hi = std::max(y_hi, hi);
   }
-  if (x_hi > 0.0) s += fmt::format("set xrange [{}:{}]\n", number(x_lo / 1.25), number(x_hi * 1.25));
-  if (y_hi > 0.0) s += fmt::format("set yrange [{}:{}]\n", number(y_lo / 1.3), number(y_hi * 1.3));
+  if (x_hi > 0.0) {
+    const auto [lo, hi] = log_axis_range(x_lo, x_hi, 1.25);
+    s += fmt::format("set xrange [{}:{}]\n", number(lo), number(hi));
+  }
+  if (y_hi > 0.0) {
+    const auto [lo, hi] = log_axis_range(y_lo, y_hi, 1.3);
+    s += fmt::format("set yrange [{}:{}]\n", number(lo), number(hi));
+  }
   s += "set key top left\nset grid lc rgb '#e4e4e4'\nset mxtics 10\nset mytics 10\n";
   std::vector<std::string> clauses = {
       "$L using 1:2:3 with yerrorbars pt 7 ps 0.8 lc rgb '#000000' title " + gnuplot_string(points_label)};

@@ -30,6 +30,12 @@ std::string gnuplot_string(std::string_view text) {
   return out + "'";
 }
 
+std::pair<double, double> log_axis_range(double lo, double hi, double factor) {
+  const double low = lo / factor, high = hi * factor;
+  // Where the widening rounded away, double the range: even the smallest double doubles exactly.
+  return {low, high > low ? high : 2.0 * low};
+}
+
 std::optional<std::filesystem::path> find_on_path(const std::string& program) {
   const char* path = std::getenv("PATH");
   if (!path) return std::nullopt;

@@ -93,8 +93,9 @@ TableSpec ps_window_table() {
           number_key("gamma_high", w.gamma_high, Range::greater_than(0), "bead diameters",
                      "searched Gamma range: high end (> gamma_low)", true),
           integer_key("grid", w.grid, Range::between(64, 1e7), "", "samples of the family parameter T1"),
-          number_key("max_gamma_step", w.max_gamma_step, Range::between(1e-9, 0.5), "",
-                     "samples are refined until Gamma moves less than this, relative to the Gamma there", true),
+          number_key("max_gamma_step", w.max_gamma_step, Range::between(1e-5, 0.5), "",
+                     "samples are refined until Gamma moves less than this, relative to the Gamma there (the work "
+                     "grows as 1/max_gamma_step: 1e-5 takes about 8 s a window)", true),
           number_key("parameter_tolerance", w.parameter_tolerance, Range::between(1e-17, 1e-6), "periods",
                      "final bracket on the family parameter at each window end", true),
       });
@@ -346,21 +347,39 @@ Json multipliers_json(const ps::Multipliers& m, double period) {
       {"recovery_time", ps::recovery_time(m, period)}};
 }
 
-Json window_end_json(const ps::WindowEnd& end, const ps::OrbitParams& params) {
+std::string orbit_label(const ps::WindowEnd& end, bool high_end) {
+  if (!end.other_orbit) return "orbit";
+  const char* how = "";
+  switch (end.kind) {
+    case ps::BoundaryKind::Fold:
+    case ps::BoundaryKind::OtherBranchFold: how = " in its fold"; break;
+    case ps::BoundaryKind::Pitchfork: how = " in the pitchfork"; break;
+    case ps::BoundaryKind::PeriodDoubling: how = " in its period doubling"; break;
+    case ps::BoundaryKind::Grazing: how = " as it grazes a plate"; break;
+    case ps::BoundaryKind::GrazingImpact: how = " as an impact's approach speed falls to zero"; break;
+    case ps::BoundaryKind::None:
+    case ps::BoundaryKind::RangeEnd: break;
+  }
+  return fmt::format("the other stable orbit, which {} here{}", high_end ? "appears" : "disappears", how);
+}
+
+Json window_end_json(const ps::WindowEnd& end, const ps::OrbitParams& params, bool high_end) {
   return Json{{"gamma", end.gamma},
       {"error", end.error},
       {"kind", kind_code(end.kind)},
       {"mechanism", ps::to_string(end.kind)},
       {"gamma_omega2_over_g", peak_acceleration_over_g(params, end.gamma)},
-      // At an end where a second stable orbit is born, the orbit is that new one, at its fold.
-      {"orbit_branch", end.kind == ps::BoundaryKind::OtherBranchFold ? "other" : "primary"},
+      // At a unique-level end where a second stable orbit appears or disappears (in a fold,
+      // a grazing, ...), the orbit is that other one.
+      {"orbit_branch", end.other_orbit ? "other" : "primary"},
+      {"orbit_label", orbit_label(end, high_end)},
       {"orbit", orbit_json(end.orbit)},
       {"multipliers", multipliers_json(end.multipliers, params.period())}};
 }
 
 Json interval_json(const ps::GammaInterval& interval, const ps::OrbitParams& params) {
-  return Json{{"low", window_end_json(interval.low, params)},
-      {"high", window_end_json(interval.high, params)},
+  return Json{{"low", window_end_json(interval.low, params, false)},
+      {"high", window_end_json(interval.high, params, true)},
       {"width", interval.width()}};
 }
 

@@ -42,6 +42,17 @@ inline constexpr double kMaxAmplitudeOverRoom = 0x1p32;
 /// ParameterError("drive.amplitude") unless amplitude <= kMaxAmplitudeOverRoom * room.
 void require_resolved_gap(double amplitude, double room);
 
+/// The most plate periods (and the fewest) a free fall across the gap, t_fall = sqrt(2H/g), may
+/// span. Every engine resolves times to about 1e-15 of a period: below 2^-32 periods the fall is
+/// lost in that tolerance (simulate at f = 1e-12 broke its own invariants; phase-diagram at
+/// f = 1e-300 never finished); above 2^32 periods the plate phase at its end is not resolved
+/// (bounce with gap.H = 1e300 made the contact solver give up). 2^32 matches the amplitude bound.
+inline constexpr double kMaxFallPeriods = 0x1p32;
+/// With g > 0: ParameterError("drive.frequency") unless f * t_fall >= 1 / kMaxFallPeriods, and
+/// ParameterError("gap.H") unless f * t_fall <= kMaxFallPeriods (each names its bound).
+/// g = 0 has no fall and no bound.
+void require_resolved_fall(double frequency, double room, double gravity);
+
 /// Sinusoidal drive of both plates: displacement Γ sin ωt.
 struct Drive {
   double amplitude = 0.1;   ///< Γ, in bead diameters; >= 0.

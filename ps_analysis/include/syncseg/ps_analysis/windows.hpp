@@ -39,6 +39,10 @@ struct WindowEnd {
   double gamma = 0.0;
   double error = 0.0;  ///< |Γ| change across the final bracket: a bound on the error in Γ
   BoundaryKind kind = BoundaryKind::None;
+  /// At a unique-level end where a second stable orbit appears or disappears, `kind`,
+  /// `orbit` and `multipliers` are that other orbit's (whatever its mechanism: a fold, a
+  /// grazing, ...), not the primary's; false at the primary's own ends.
+  bool other_orbit = false;
   Orbit orbit;
   Multipliers multipliers;
   std::string describe() const;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "syncseg/tools/io/output.hpp"
 
@@ -13,6 +14,12 @@ namespace syncseg::tools {
 
 /// A gnuplot single-quoted string: no escapes except '' for a quote; line breaks dropped.
 std::string gnuplot_string(std::string_view text);
+
+/// A log axis's range around data in [lo, hi] (0 < lo <= hi), widened by `factor` (> 1) each
+/// way, and doubled where that rounds to an empty range: near the smallest doubles lo / factor
+/// and hi * factor round back to the data (one sample at t = 5e-324 gave [5e-324:5e-324], which gnuplot refuses as an
+/// empty x range).
+std::pair<double, double> log_axis_range(double lo, double hi, double factor);
 
 /// An executable named `program` on PATH, if any.
 std::optional<std::filesystem::path> find_on_path(const std::string& program);

@@ -106,7 +106,12 @@ double peak_acceleration_over_g(const ps::OrbitParams& params, double gamma);
 
 Json orbit_json(const ps::Orbit& orbit);
 Json multipliers_json(const ps::Multipliers& m, double period);
-Json window_end_json(const ps::WindowEnd& end, const ps::OrbitParams& params);
+/// What the orbit a window end carries is: "orbit" at the primary's own ends; at a unique-level
+/// end that carries the other stable orbit, that orbit and what happens to it there, e.g.
+/// "the other stable orbit, which disappears here as it grazes a plate". `high_end`: the
+/// interval's upper end (the other orbit appears there as Γ rises) or its lower (it disappears).
+std::string orbit_label(const ps::WindowEnd& end, bool high_end);
+Json window_end_json(const ps::WindowEnd& end, const ps::OrbitParams& params, bool high_end);
 Json interval_json(const ps::GammaInterval& interval, const ps::OrbitParams& params);
 
 /// "φ1 = 1.2, φ2 = 4.4 rad; V = -36.6, V_top = 25.5; T1 = 0.0102 (0.5105 T), T2 = ..."
