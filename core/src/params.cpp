@@ -63,14 +63,24 @@ void require_resolved_fall(double frequency, double room, double gravity) {
   if (!(gravity > 0.0)) return;
   const double fall = std::sqrt(2.0 * room / gravity);
   const double periods = frequency * fall;
-  if (periods < 1.0 / kMaxFallPeriods)
-    throw ParameterError("drive.frequency", frequency,
-                         ">= 2^-32 / sqrt(2 gap.H / g) = " + number(1.0 / (kMaxFallPeriods * fall)) +
-                             " (below, the fall across the gap is shorter than double precision resolves in one period)");
-  if (!(periods <= kMaxFallPeriods))
+  // Blamed on the factor out of its usual scale: a plate frequency below 1 (the paper's is
+  // 50), a gap above 1 (a single layer's is below), else the other.
+  if (periods < 1.0 / kMaxFallPeriods) {
+    const std::string why = " (below, the fall across the gap is shorter than double precision resolves in one period)";
+    if (frequency < 1.0)
+      throw ParameterError("drive.frequency", frequency,
+                           ">= 2^-32 / sqrt(2 gap.H / g) = " + number(1.0 / (kMaxFallPeriods * fall)) + why);
     throw ParameterError("gap.H", room,
-                         "<= (g / 2) (2^32 / f)^2 = " + number(0.5 * gravity * std::pow(kMaxFallPeriods / frequency, 2)) +
-                             " (beyond, the fall across the gap spans more plate periods than double precision resolves the phase of)");
+                         ">= (g / 2) (2^-32 / f)^2 = " + number(0.5 * gravity * std::pow(1.0 / (kMaxFallPeriods * frequency), 2)) + why);
+  }
+  if (!(periods <= kMaxFallPeriods)) {
+    const std::string why = " (beyond, the fall across the gap spans more plate periods than double precision resolves the phase of)";
+    if (room > 1.0)
+      throw ParameterError("gap.H", room,
+                           "<= (g / 2) (2^32 / f)^2 = " + number(0.5 * gravity * std::pow(kMaxFallPeriods / frequency, 2)) + why);
+    throw ParameterError("gravity", gravity,
+                         ">= 2 gap.H (f / 2^32)^2 = " + number(2.0 * room * std::pow(frequency / kMaxFallPeriods, 2)) + why);
+  }
 }
 
 void Drive::validate() const {

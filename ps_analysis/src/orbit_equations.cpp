@@ -38,7 +38,6 @@ void OrbitParams::validate() const {
   // `orbit -f 1e-310` searched an infinite period for ever).
   core::Drive{.amplitude = 0.0, .frequency = frequency}.validate();
   core::require_non_negative("gravity", gravity);
-  core::require_resolved_fall(frequency, room, gravity);
   const double w2 = omega() * omega();
   if (gravity > 0.0 && (1.0 - restitution) * gravity / (w2 * room) < kMinPoleOffset) {
     // Blamed on g when f is one a plate can have, else on f.
@@ -55,6 +54,7 @@ void OrbitParams::validate() const {
             << why << " and g = " << gravity;
     throw core::ParameterError("drive.frequency", frequency, allowed.str());
   }
+  core::require_resolved_fall(frequency, room, gravity);
 }
 
 std::string Orbit::report() const {

@@ -61,3 +61,13 @@ TEST_CASE("a gap whose fall spans more periods than the phase resolves is refuse
   p.room = 1e15;  // a fall of 1.4e6 time units at f = 50: 7e7 periods, below 2^32
   CHECK_NOTHROW(p.validate());
 }
+
+TEST_CASE("the fall's bound names the factor out of its usual scale") {
+  BeadPlateParams tiny_gap;
+  tiny_gap.room = 1e-300;  // at f = 50: the fall is lost in the period's resolution
+  tiny_gap.drive.amplitude = 0.0;  // (Γ = 0.1 would be refused first, beyond 2^32 H)
+  CHECK(refusal(tiny_gap, "gap.H").find("(g / 2) (2^-32 / f)^2") != std::string::npos);
+  BeadPlateParams weak_gravity;
+  weak_gravity.gravity = 1e-300;  // a fall across the paper's gap of 1e150 time units
+  CHECK(refusal(weak_gravity, "gravity").find("2 gap.H (f / 2^32)^2") != std::string::npos);
+}

@@ -26,8 +26,14 @@ TEST_CASE("a window search beyond what double precision resolves against the gap
       INFO(r.out << r.err);
       CHECK(r.status == 2);
       CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
-      // fig3 with the tiny gap meets its histogram's top (0.3) first: refused the same way.
-      CHECK_THAT(r.err, Contains("key 'window.gamma_high'") || Contains("key 'histogram.gamma_high'"));
+      if (scene == "tiny_gap.toml") {
+        // Since the fall across the gap is checked (regression_unresolved_fall), a gap whose
+        // fall is far shorter than the period's resolution is refused before the Γ range.
+        CHECK_THAT(r.err, Contains("key 'gap.H' = 1e-300"));
+        CHECK_THAT(r.err, Contains("(g / 2) (2^-32 / f)^2"));
+        continue;
+      }
+      CHECK_THAT(r.err, Contains("key 'window.gamma_high'"));
       CHECK_THAT(r.err, Contains(" x gap.H = "));
     }
 }

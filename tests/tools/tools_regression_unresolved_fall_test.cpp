@@ -42,8 +42,6 @@ TEST_CASE("a frequency too low to resolve the fall across the gap is refused by 
 TEST_CASE("a gap whose fall spans more periods than the phase resolves is refused") {
   const Workspace ws("unresolved_fall_gap");
   ws.write("deep.toml", "[gap]\nH = 1e300\n");
-  for (const std::string command : {"bounce --out o", "orbit"}) {
-    INFO(command);
-    check_refused(ws.run(command + " deep.toml -q"), "key 'gap.H' = 1e+300", "(g / 2) (2^32 / f)^2");
-  }
+  // (orbit and window refuse it too, by their pole check of (1 - eps) g / (omega^2 H), first.)
+  check_refused(ws.run("bounce deep.toml -q --out o"), "key 'gap.H' = 1e+300", "(g / 2) (2^32 / f)^2");
 }

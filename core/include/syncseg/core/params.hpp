@@ -48,9 +48,9 @@ void require_resolved_gap(double amplitude, double room);
 /// f = 1e-300 never finished); above 2^32 periods the plate phase at its end is not resolved
 /// (bounce with gap.H = 1e300 made the contact solver give up). 2^32 matches the amplitude bound.
 inline constexpr double kMaxFallPeriods = 0x1p32;
-/// With g > 0: ParameterError("drive.frequency") unless f * t_fall >= 1 / kMaxFallPeriods, and
-/// ParameterError("gap.H") unless f * t_fall <= kMaxFallPeriods (each names its bound).
-/// g = 0 has no fall and no bound.
+/// With g > 0: ParameterError unless 1 / kMaxFallPeriods <= f * t_fall <= kMaxFallPeriods,
+/// naming the factor out of its usual scale (drive.frequency below 1, gap.H above 1, else
+/// gap.H or gravity) and its bound. g = 0 has no fall and no bound.
 void require_resolved_fall(double frequency, double room, double gravity);
 
 /// Sinusoidal drive of both plates: displacement Γ sin ωt.
