@@ -49,6 +49,10 @@ foreach(name tools_regression_shared_folder_test tools_regression_foreign_checkp
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   add_dependencies(${name} syncseg)
 endforeach()
+syncseg_add_test(tools_regression_signal_during_prediction_test SOURCES tools_regression_signal_during_prediction_test.cpp
+                 LIBS syncseg_tools SKIP_RETURN_CODE 77)  # 77: gnuplot missing (cli_workspace.hpp)
+target_include_directories(tools_regression_signal_during_prediction_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_regression_signal_during_prediction_test syncseg)
 # The failure path of simulate and phase-diagram: exit 1, nothing written, the checkpoint
 # kept and resumed.
 syncseg_add_test(tools_failure_path_test SOURCES tools_failure_path_test.cpp LIBS syncseg_tools)

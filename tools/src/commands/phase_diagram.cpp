@@ -854,7 +854,17 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
 
   // First (about a second): a bad window search fails before the runs, not after them.
   const auto tp = Clock::now();
-  const ps::WindowMap map = ps::window_map(sweep.base, sweep.spec, ps::MapAxis::Frequency, sweep.map_axis, sweep.window);
+  // A signal here (a large shading grid can take minutes) stops at the next window search:
+  // no run has started, so the checkpoint is as it was.
+  const auto stop_between_searches = [&](double) {
+    if (const int signal = stop_signal(); signal != 0)
+      throw InterruptedError(fmt::format("interrupted by {} while predicting the regions, before any run: {}",
+                                         signal_name(signal),
+                                         flags.resume ? "the checkpoint is unchanged; resume with --resume"
+                                                      : "nothing was run or written"));
+  };
+  const ps::WindowMap map = ps::window_map(sweep.base, sweep.spec, ps::MapAxis::Frequency, sweep.map_axis,
+                                           sweep.window, stop_between_searches);
   const double predict_seconds = std::chrono::duration<double>(Clock::now() - tp).count();
 
   Results results;  // every finished run, this grid's and (from the checkpoint) others'

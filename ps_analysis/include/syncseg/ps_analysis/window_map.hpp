@@ -49,7 +49,8 @@ struct WindowMap {
 };
 
 /// One window search per species per axis value. `progress` (may be empty) is called
-/// with the fraction done; it must not throw.
+/// with the fraction done after each search; an exception it throws abandons the map and
+/// propagates (a caller's way to stop a long map, e.g. on a signal).
 WindowMap window_map(const OrbitParams& base, const std::vector<SpeciesSpec>& species, MapAxis axis,
                      const std::vector<double>& values, const WindowOptions& options = {},
                      const std::function<void(double)>& progress = {});
