@@ -26,12 +26,21 @@ function(syncseg_add_test name)
   if(T_SKIP_RETURN_CODE)
     set(skip SKIP_RETURN_CODE ${T_SKIP_RETURN_CODE})
   endif()
+  # A test case's name with a ';' reaches ctest cut at it, and the cut name then matches no
+  # case: Catch runs nothing and exits 0. That must fail, not pass (it hid 11 cases until
+  # 2026-12-18; test_case_names_check finds such names in the sources).
+  set(unmatched FAIL_REGULAR_EXPRESSION "No test cases matched")
   catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "~[long]"
-                       PROPERTIES LABELS "${T_LABELS}" ${skip})
+                       PROPERTIES LABELS "${T_LABELS}" ${skip} ${unmatched})
   # (One label only: a list would be split into separate properties on the way.)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "[long]"
-                       PROPERTIES LABELS long ${skip})
+                       PROPERTIES LABELS long ${skip} ${unmatched})
 endfunction()
+
+# No TEST_CASE name with a ';' (see syncseg_add_test).
+add_test(NAME test_case_names_check
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/test_case_names_check.cmake)
+set_tests_properties(test_case_names_check PROPERTIES LABELS regression)
 
 add_subdirectory(core)
 add_subdirectory(tools)

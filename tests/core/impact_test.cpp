@@ -180,7 +180,7 @@ TEST_CASE("impact: draw_tangential_kick is tangential, isotropic, with variance 
   CHECK(draw_tangential_kick(Vec3::UnitZ(), 0.0, rng) == Vec3::Zero());
 }
 
-TEST_CASE("impact: a held bead (riding a plate) keeps its vertical velocity; the pair obeys the restitution law") {
+TEST_CASE("impact: a held bead (riding a plate) keeps its vertical velocity, the pair obeys the restitution law") {
   // The plate takes the vertical part of a held bead's impulse: horizontal momentum is
   // conserved, the held bead's vz is untouched, and the normal relative velocity still
   // reverses and shrinks by ε (the impulse is larger, the held bead being stiffer).
@@ -219,7 +219,7 @@ TEST_CASE("impact: pair_impact_held with both beads free is pair_impact") {
   }
 }
 
-TEST_CASE("impact: a bead falling onto a held one, known answer; elastic in the plate's frame") {
+TEST_CASE("impact: a bead falling onto a held one, known answer, elastic in the plate's frame") {
   // Bead 1 falls at 1 onto bead 2 held on a plate at rest, the line of centres at
   // 53.13° below the horizontal: n = (0.6, 0, -0.8). Approach 0.8; the mobility is
   // 1 + 0.6² = 1.36; ε = 1: impulse 1.6 / 1.36 = 20/17 along n.

@@ -177,7 +177,7 @@ TEST_CASE("cells: Morton order of the cells, and renumbering", "[cells]") {
   CHECK(g.lists_consistent(4));
 }
 
-TEST_CASE("cells: a saved grid loads back; one that does not fit is told apart", "[cells]") {
+TEST_CASE("cells: a saved grid loads back, one that does not fit is told apart", "[cells]") {
   CellGrid g(3, 5.0, 3);
   g.place(0, 0.5, 0.5, 0.5);
   g.place(1, 4.5, 0.5, 2.5);

@@ -285,7 +285,7 @@ TEST_CASE("scaled_residual divides by Γω (or √(gH)) and H + Γ", "[orbit_equ
   CHECK(scaled_residual(p, 0.02, Eigen::Vector3d(std::sqrt(980.0 * 0.5), 0.0, 0.0)) == Approx(1.0));
 }
 
-TEST_CASE("the paper's printed equation (i) fails on an orbit the engine repeats; the derived one holds",
+TEST_CASE("the paper's printed equation (i) fails on an orbit the engine repeats, the derived one holds",
           "[orbit_equations][paper]") {
   // Every input here is measured from core's engine: start a bead on the synthetic orbit
   // of species A, let the engine run, and read V, φ1, φ2, T1, T2 from its impact events.

@@ -141,7 +141,7 @@ TEST_CASE("the known orbit counts: none below the fold, two above it, four at la
   CHECK(s.orbits.front().orbit.T1 == Approx(s.orbits.back().orbit.T2).epsilon(1e-12));
 }
 
-TEST_CASE("GSL's polish agrees with the family route; residuals are at round-off", "[orbit_solver]") {
+TEST_CASE("GSL's polish agrees with the family route, residuals are at round-off", "[orbit_solver]") {
   for (const auto& c : kCases)
     for (const double gamma : kGammas) {
       const OrbitParams p = params_of(c);

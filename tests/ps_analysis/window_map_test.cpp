@@ -72,7 +72,7 @@ TEST_CASE("classify: regions from constructed windows", "[window_map]") {
   CHECK(std::string(to_string(MapAxis::Gravity)) == "gravity");
 }
 
-TEST_CASE("a small real map (f = 50, 100; A and B) agrees with find_windows", "[window_map]") {
+TEST_CASE("a small real map (f = 50, 100, A and B) agrees with find_windows", "[window_map]") {
   const OrbitParams base;  // H = 0.5, g = 980
   const std::vector<SpeciesSpec> ab = {{"A", 0.5}, {"B", 0.8}};
   std::vector<double> fractions;

@@ -156,7 +156,7 @@ TEST_CASE("failure path: simulate failing an invariant check mid-run exits 1, wr
   CHECK(names_in(ws.dir() / "results") == std::set<std::string>{"checkpoint.bin"});
 }
 
-TEST_CASE("failure path: simulate whose figures fail exits 1 with no output; --resume ends as the uninterrupted run",
+TEST_CASE("failure path: simulate whose figures fail exits 1 with no output, --resume ends as the uninterrupted run",
           "[tools][cli]") {
   const Workspace reference("failure_simulate_reference");
   reference.write("rough.toml", kRoughSimulate);
@@ -216,7 +216,7 @@ TEST_CASE("failure path: phase-diagram failing an invariant check exits 1, write
   CHECK(names_in(ws.dir() / "results") == std::set<std::string>{"checkpoint.bin"});
 }
 
-TEST_CASE("failure path: phase-diagram whose figure fails exits 1 with no output; --resume writes a fresh sweep's",
+TEST_CASE("failure path: phase-diagram whose figure fails exits 1 with no output, --resume writes a fresh sweep's",
           "[tools][cli]") {
   constexpr const char* kGrid = "--frequencies 50 --amplitudes 0.1,0.25 --jobs 1 --t-end 0.3";
   const Workspace fresh("failure_sweep_reference");

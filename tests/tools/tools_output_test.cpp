@@ -90,7 +90,7 @@ TEST_CASE("a failed run in an existing directory keeps what was there") {
   fs::remove_all(dir);
 }
 
-TEST_CASE("temporaries a killed run left are removed by the next batch; a live one's are kept") {
+TEST_CASE("temporaries a killed run left are removed by the next batch, a live one's are kept") {
   const fs::path dir = fresh_dir("orphans");
   fs::create_directories(dir);
   // A pid that is not running: a child that has exited and been reaped.

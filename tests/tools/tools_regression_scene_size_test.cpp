@@ -26,7 +26,7 @@ TEST_CASE("a device that never ends is refused as a scene file, and read no furt
   CHECK(scene_species("/dev/zero") == std::vector<std::string>{"A", "B"});
 }
 
-TEST_CASE("a scene file just under the cap is read; one just over is refused") {
+TEST_CASE("a scene file just under the cap is read, one just over is refused") {
   const fs::path dir = fs::temp_directory_path() / "syncseg_regression_scene_size";
   fs::remove_all(dir);
   fs::create_directories(dir);

@@ -183,7 +183,7 @@ TEST_CASE("observables are on exactly when their table is present") {
   CHECK(scene.output_dir == "out/t");
 }
 
-TEST_CASE("species are read from named tables; bad names are rejected") {
+TEST_CASE("species are read from named tables, bad names are rejected") {
   SceneDocument doc = SceneDocument::from_string(
       "[species.B]\nrestitution = 0.8\nbeads = 3\n[species.A]\nrestitution = 0.5\nbeads = 2\n", "s.toml");
   const BounceScene scene = read(doc);
