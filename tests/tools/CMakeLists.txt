@@ -55,7 +55,7 @@ target_include_directories(tools_regression_signal_during_prediction_test PRIVAT
 add_dependencies(tools_regression_signal_during_prediction_test syncseg)
 # The failure path of simulate and phase-diagram: exit 1, nothing written, the checkpoint
 # kept and resumed.
-syncseg_add_test(tools_failure_path_test SOURCES tools_failure_path_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_failure_path_test SOURCES tools_failure_path_test.cpp LIBS syncseg_tools SKIP_RETURN_CODE 77)  # 77: a case for release builds only
 target_include_directories(tools_failure_path_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_failure_path_test syncseg)
 

@@ -195,6 +195,13 @@ TEST_CASE("failure path: simulate whose figures fail exits 1 with no output, --r
 
 TEST_CASE("failure path: phase-diagram failing an invariant check exits 1, writes nothing, keeps the finished runs",
           "[tools][cli]") {
+#ifndef NDEBUG
+  // Debug builds (the sanitizer run) check overlaps inside edmd every 2^16 events at 1e-7
+  // and stop with a logic error: there these pressed beads fail in run 1, before the
+  // tools' own check this case is about. Shown as skipped, not passed.
+  std::fprintf(stderr, "SKIPPED: the tools' invariant failure path is reached in release builds only\n");
+  std::exit(syncseg_test::kSkippedStatus);
+#endif
   const Workspace ws("failure_sweep_invariants");
   ws.write("pressed.toml", kPressedSweep);
   const Result r = ws.run(std::string("phase-diagram pressed.toml -q --no-figures ") + kPressedGrid);
