@@ -15,7 +15,7 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 }  // namespace
 
-TEST_CASE("plates: Instant keeps fraction in [0, 1) and adds periods exactly") {
+TEST_CASE("plates: Instant keeps its fraction from 0 up to 1 and adds periods exactly") {
   // plus_periods splits dt into whole periods (exact) and a fraction (one rounding).
   constexpr double kFracTol = 4 * kEps;  // two roundings of numbers below 2
   std::mt19937_64 rng(3);

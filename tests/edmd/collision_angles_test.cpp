@@ -82,7 +82,7 @@ TEST_CASE("collision angles: the unordered pair index", "[collision_angles]") {
   CHECK(two.pair_index(1, 1) == 2);  // B-B
 }
 
-TEST_CASE("collision angles: θ is binned over [0, π/2], whichever bead is on top", "[collision_angles]") {
+TEST_CASE("collision angles: θ is binned from 0 to π/2, whichever bead is on top", "[collision_angles]") {
   CollisionAngleOptions o;
   o.bins = 9;  // 10° bins
   CollisionAngleObserver obs(2, o);
