@@ -23,6 +23,7 @@ using syncseg_test::lines_of;
 using syncseg_test::read_all;
 using syncseg_test::Result;
 using syncseg_test::Workspace;
+using syncseg_test::without_run_lines;
 
 namespace {
 
@@ -120,14 +121,6 @@ std::vector<std::string> error_lines(const Result& r) {
   std::vector<std::string> out;
   for (const auto& line : lines_of(r.err))
     if (line.rfind("note: ", 0) != 0 && line.rfind("resumed: ", 0) != 0) out.push_back(line);
-  return out;
-}
-
-// A CSV without the header lines that differ between two runs of one scene.
-std::string without_run_lines(const std::string& csv) {
-  std::string out;
-  for (const auto& line : lines_of(csv))
-    if (line.rfind("# date = ", 0) != 0 && line.rfind("# command = ", 0) != 0) out += line + "\n";
   return out;
 }
 
