@@ -11,7 +11,8 @@ add_library(syncseg_edmd
   src/observers/segregation.cpp
   src/observers/collision_angles.cpp
   src/observers/plate_phases.cpp
-  src/observers/snapshots.cpp)
+  src/observers/snapshots.cpp
+  src/observers/time_scales.cpp)
 add_library(syncseg::edmd ALIAS syncseg_edmd)
 set_target_properties(syncseg_edmd PROPERTIES EXPORT_NAME edmd OUTPUT_NAME syncseg_edmd
                       POSITION_INDEPENDENT_CODE ON)

@@ -16,6 +16,8 @@ syncseg_add_test(edmd_elastic_test SOURCES elastic_test.cpp LIBS syncseg::edmd L
 syncseg_add_test(edmd_segregation_test SOURCES segregation_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_collision_angles_test SOURCES collision_angles_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_plate_phases_test SOURCES plate_phases_test.cpp LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_time_scales_test SOURCES time_scales_test.cpp LIBS syncseg::edmd LABELS edmd)
+syncseg_add_test(edmd_trajectory_revision_test SOURCES trajectory_revision_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_snapshots_test SOURCES snapshots_test.cpp LIBS syncseg::edmd LABELS edmd)
 syncseg_add_test(edmd_statistical_test SOURCES statistical_test.cpp LIBS syncseg::edmd LABELS long)
 syncseg_add_test(edmd_regression_liftoff_rebase_test SOURCES regression_liftoff_rebase_test.cpp

@@ -152,6 +152,8 @@ TEST_CASE("segregation: a constructed segregated configuration", "[segregation]"
   const Verdict v = obs.verdict();
   INFO(v.report());
   CHECK(v.segregated);
+  CHECK(is_segregated(s, options().threshold));  // the sample's verdict is the observer's
+  CHECK_FALSE(is_segregated(s, v.ratio));          // ratio > threshold, strictly
   CHECK(v.p_value == Approx(1.0 / 200.0));  // no relabelling reaches S = 1: p = 1/(M+1)
   CHECK(v.confidence == Approx(1.0 - 1.0 / 200.0));
   CHECK(v.ratio == Approx(1.0 / s.relabelled_mean));
@@ -214,6 +216,7 @@ TEST_CASE("segregation: a random configuration is mixed", "[segregation]") {
   const Verdict v = obs.verdict();
   INFO(v.report());
   CHECK_FALSE(v.segregated);
+  CHECK_FALSE(is_segregated(obs.samples().back(), o.threshold));
   CHECK(v.ratio == Approx(1.0).margin(0.4));  // 4 standard deviations
   CHECK(v.p_value > 1.0 / 200.0);
   CHECK(v.report().find("mixed") != std::string::npos);

@@ -185,6 +185,11 @@ PowerLawFit SegregationObserver::fit_length(double from) const {
   return fit_power_law(points);
 }
 
+bool is_segregated(const SegregationSample& s, double threshold) noexcept {
+  const double ratio = s.relabelled_mean > 0.0 ? s.statistic / s.relabelled_mean : 0.0;
+  return s.relabelled_max < s.statistic && ratio > threshold;
+}
+
 Verdict SegregationObserver::verdict() const {
   Verdict v;
   if (samples_.empty()) return v;

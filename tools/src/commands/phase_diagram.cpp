@@ -34,6 +34,7 @@
 
 #include "syncseg/core/constants.hpp"
 #include "syncseg/edmd/observers/segregation.hpp"
+#include "syncseg/edmd/observers/time_scales.hpp"
 #include "syncseg/edmd/simulation.hpp"
 #include "syncseg/ps_analysis/window_map.hpp"
 #include "syncseg/tools/cli/errors.hpp"
@@ -64,7 +65,7 @@ using core::kNaN;
 const std::vector<std::string> kOutputs = {"figure"};
 constexpr double kMaxGridValues = 10000;  // per axis: more is a typo (each point is a simulation)
 // The checkpoint's own format (inside write_checkpoint_file's frame).
-constexpr std::uint32_t kSweepCheckpointFormat = 1;
+constexpr std::uint32_t kSweepCheckpointFormat = 2;  // 2: history, time scales, grid axes, program
 // Relative distance below t_end within which a chunk's end is t_end (a few ulps, far less
 // than any chunk: at most 10^6 invariant checks or 50 ticks per run).
 constexpr double kEndSnap = 1e-12;
@@ -88,6 +89,21 @@ std::shared_ptr<const TableSpec> phase_diagram_schema(const std::vector<std::str
           number_list_key("amplitudes", kDefaultAmplitudes, Range::at_least(0), "bead diameters",
                           "plate amplitudes Gamma (sorted, duplicates dropped)"),
       });
+  TableSpec time_scales = table_spec(
+      "time_scales",
+      "measure the paper's two time scales in every run (edmd::TimeScaleObserver), per species: tau2, the mean free "
+      "time between bead-bead collisions (and its Enskog estimate from the measured horizontal temperature), and "
+      "tau1, the time a bead takes to get back on the period-1 orbit after a collision",
+      {
+          number_key("from", 0.5, Range::from_below(0, 1), "",
+                     "measure over [from x t_end, t_end] (the layer's state, not its start)"),
+          integer_key("samples", 20, Range::between(1, 100000), "", "temperature samples in that window"),
+          number_key("lock_tolerance", edmd::TimeScaleOptions{}.lock_tolerance, Range::open(0, 0.5),
+                     "periods",
+                     "a bead is back on its orbit when it hits a plate twice, one period apart within this, with one "
+                     "impact on the other plate between"),
+      },
+      true);
   TableSpec window = ps_window_table();
   window.help = "the predicted regions' window search (ps::WindowOptions), per species at each frequency";
   TableSpec figure = table_spec("figure",
@@ -100,11 +116,17 @@ std::shared_ptr<const TableSpec> phase_diagram_schema(const std::vector<std::str
                                    "top of the Gamma axis; 0 for 1.15 x the largest amplitude simulated"));
   figure.keys.push_back(integer_key("frequencies", 30, Range::between(2, 10000), "",
                                     "frequencies (log-spaced over the grid's, and the grid's own) of the shading"));
-  for (auto& t : root.tables)
+  for (auto& t : root.tables) {
     if (t.name == "observe") t.tables.push_back(figure);
+    if (t.name == "run")
+      t.keys.push_back(number_key("early_stop_hold", 0.0, Range::at_least(0), "time units",
+                                  "0: every run goes to t_end; > 0: a run ends once its verdict (sampled every "
+                                  "verdict.history_interval) has held this long"));
+  }
   // [grid] and [window] before [observe], [output].
   auto at = std::find_if(root.tables.begin(), root.tables.end(), [](const TableSpec& t) { return t.name == "verdict"; });
   at = root.tables.insert(at + 1, grid);
+  at = root.tables.insert(at + 1, time_scales);
   root.tables.insert(at + 1, window);
   return std::make_shared<const TableSpec>(std::move(root));
 }
@@ -136,6 +158,13 @@ struct RunResult {
   std::int64_t events = 0, collisions = 0, tc_interventions = 0, checks_passed = 0;
   double max_overlap = 0.0, max_penetration = 0.0;
   double wall_seconds = 0.0;
+  double area_fraction = kNaN, room = kNaN;  ///< the run's bilayer (the grid's axes beyond f and Γ)
+  std::string program;                       ///< the build that ran it
+  bool stopped_early = false;                ///< by run.early_stop_hold, at `time` < t_end
+  /// The verdict at every sample (verdict.history_interval), the last at `verdict_time`.
+  std::vector<double> history_time, history_ratio;
+  std::vector<std::uint8_t> history_segregated;
+  std::vector<edmd::SpeciesTimeScales> time_scales;  ///< per species, with [time_scales]
   auto key() const { return std::make_tuple(frequency, amplitude, run); }
 };
 
@@ -160,6 +189,14 @@ void put_result(BinaryWriter& w, const RunResult& r) {
   w.put(r.max_overlap);
   w.put(r.max_penetration);
   w.put(r.wall_seconds);
+  w.put(r.area_fraction);
+  w.put(r.room);
+  w.put_string(r.program);
+  w.put(std::uint8_t(r.stopped_early));
+  w.put_vector(r.history_time);
+  w.put_vector(r.history_ratio);
+  w.put_vector(r.history_segregated);
+  w.put_vector(r.time_scales);
 }
 
 RunResult get_result(BinaryReader& in) {
@@ -184,14 +221,26 @@ RunResult get_result(BinaryReader& in) {
   r.max_overlap = in.get<double>();
   r.max_penetration = in.get<double>();
   r.wall_seconds = in.get<double>();
+  r.area_fraction = in.get<double>();
+  r.room = in.get<double>();
+  r.program = in.get_string();
+  r.stopped_early = in.get<std::uint8_t>() != 0;
+  in.get_vector(r.history_time);
+  in.get_vector(r.history_ratio);
+  in.get_vector(r.history_segregated);
+  if (r.history_ratio.size() != r.history_time.size() || r.history_segregated.size() != r.history_time.size())
+    throw std::runtime_error("corrupt verdict history");
+  in.get_vector(r.time_scales);
   return r;
 }
 
 // What a finished run depends on besides (f, Γ, k): the program's version and every value
 // that shapes a run (the grid, the run count, outputs and the prediction's search excluded).
 std::string run_fingerprint(const SimulateScene& scene) {
-  // The program's version too: another build's runs are not mixed into this one's tables.
-  std::string out = "program.version = " + program_version() + "\n";
+  // The trajectories' revision, not the program's version: a build whose runs move in no bit
+  // (edmd::kTrajectoryRevision, pinned by a test) may go on with another's runs, each run
+  // keeping the version that ran it (the runs CSV's `program` column).
+  std::string out = fmt::format("edmd.trajectory_revision = {}\n", edmd::kTrajectoryRevision);
   for (const auto& line : split(scene.fingerprint, '\n')) {
     if (line.empty()) continue;
     const std::string key = line.substr(0, line.find(" = "));
@@ -244,21 +293,43 @@ Results restore(const std::string& fingerprint, const std::string& payload, cons
 // invariant checks on the scene's grid and at the end; `advance` is told the simulated
 // time done since its last call (for the progress line); nothing when `stopping` was raised
 // before the end (abandoned). Pure of I/O: safe on any thread.
-std::optional<RunResult> run_task(const SimulateScene& scene, const edmd::SegregationOptions& verdict, const Task& task,
-                                  const std::function<void(double)>& advance, const JobContext& stopping) {
+// What every run of a sweep shares besides its bilayer.
+struct RunSetup {
+  const SimulateScene& scene;
+  const edmd::SegregationOptions& verdict;
+  std::optional<edmd::TimeScaleOptions> time_scales;  ///< [time_scales]: measured when set
+  double early_stop_hold = 0.0;                       ///< run.early_stop_hold (0: off)
+};
+
+// Of the verdict samples, the earliest from which the verdict has not changed (the index).
+std::size_t verdict_held_since(const std::vector<edmd::SegregationSample>& samples, double threshold) {
+  std::size_t since = samples.size();
+  while (since > 0 && edmd::is_segregated(samples[since - 1], threshold) == edmd::is_segregated(samples.back(), threshold))
+    --since;
+  return since;
+}
+
+std::optional<RunResult> run_task(const RunSetup& setup, const Task& task, const std::function<void(double)>& advance,
+                                  const JobContext& stopping) {
+  const SimulateScene& scene = setup.scene;
   const auto t0 = Clock::now();
   edmd::SystemParams p = scene.system;
   p.drive.amplitude = task.amplitude;
   p.drive.frequency = task.frequency;
   p.seed += task.run;
   edmd::Simulation sim(p);
-  edmd::SegregationObserver seg(p, verdict);
+  edmd::SegregationObserver seg(p, setup.verdict);
   sim.add_observer(&seg);
+  std::optional<edmd::TimeScaleObserver> time_scales;
+  if (setup.time_scales) sim.add_observer(&time_scales.emplace(p, *setup.time_scales));
   RunResult r;
   r.frequency = task.frequency;
   r.amplitude = task.amplitude;
   r.run = task.run;
   r.seed = p.seed;
+  r.area_fraction = double(p.total()) * std::numbers::pi / 4.0 / (p.box * p.box);
+  r.room = p.room;
+  r.program = program_version();
   const auto where = [&] {
     return fmt::format("f = {}, Γ = {}, run {} (seed {})", format_number(task.frequency), format_number(task.amplitude),
                        task.run + 1, p.seed);
@@ -284,7 +355,9 @@ std::optional<RunResult> run_task(const SimulateScene& scene, const edmd::Segreg
     const auto on_grid = [&](double t) { return t >= scene.t_end * (1.0 - kEndSnap) ? scene.t_end : t; };
     const double t_check = on_grid(double(next_check) * scene.invariant_interval);
     const double t_tick = on_grid(double(next_tick) * tick);
-    const double target = std::min({scene.t_end, t_check, t_tick});
+    // With an early stop, every verdict sample ends a chunk (the stop falls on one).
+    const double t_sample = setup.early_stop_hold > 0.0 ? std::min(seg.next_sample(), scene.t_end) : scene.t_end;
+    const double target = std::min({scene.t_end, t_check, t_tick, t_sample});
     edmd::RunStatus status;
     while ((status = sim.run_until(target, kEventsBetweenProgress)) == edmd::RunStatus::Paused) {
       if (stopping.stopping()) return std::nullopt;  // abandoned mid-chunk
@@ -302,13 +375,22 @@ std::optional<RunResult> run_task(const SimulateScene& scene, const edmd::Segreg
     advance(target - reported);
     reported = target;
     if (target >= scene.t_end) break;
+    if (setup.early_stop_hold > 0.0 && !seg.samples().empty()) {
+      const auto& samples = seg.samples();
+      const std::size_t since = verdict_held_since(samples, setup.verdict.threshold);
+      if (samples.back().time - samples[since].time >= setup.early_stop_hold) {
+        r.stopped_early = true;
+        advance(scene.t_end - reported);  // the progress line counts the time not run as done
+        break;
+      }
+    }
   }
-  if (sim.time() < scene.t_end && stopping.stopping()) return std::nullopt;  // abandoned
+  if (sim.time() < scene.t_end && !r.stopped_early && stopping.stopping()) return std::nullopt;  // abandoned
   if (!checked_at_end) check();
   if (sim.counters().contact_failures > 0)
     throw RunError(fmt::format("{}: {} contact-solver failures", where(), sim.counters().contact_failures));
   r.time = sim.time();
-  if (seg.samples().empty() || seg.samples().back().time != scene.t_end)
+  if (seg.samples().empty() || (!r.stopped_early && seg.samples().back().time != scene.t_end))
     throw RunError(fmt::format("{}: internal error: no segregation sample at t_end = {}", where(),
                                format_number(scene.t_end)));
   {
@@ -319,6 +401,12 @@ std::optional<RunResult> run_task(const SimulateScene& scene, const edmd::Segreg
     r.length = last.length;
   }
   r.verdict = seg.verdict();
+  for (const auto& s : seg.samples()) {
+    r.history_time.push_back(s.time);
+    r.history_ratio.push_back(s.relabelled_mean > 0.0 ? s.statistic / s.relabelled_mean : 0.0);
+    r.history_segregated.push_back(edmd::is_segregated(s, setup.verdict.threshold) ? 1 : 0);
+  }
+  if (time_scales) r.time_scales = time_scales->species(sim.time());
   const edmd::Counters& c = sim.counters();
   r.events = c.events();
   r.collisions = c.collisions();
@@ -451,25 +539,95 @@ void write_points_csv(const fs::path& path, Metadata metadata, const std::vector
   csv.close();
 }
 
-void write_runs_csv(const fs::path& path, Metadata metadata, const std::vector<Point>& points) {
+// A row whose width is known only at run time (per-species columns), field by field.
+struct RowFields {
+  std::vector<std::string> fields;
+  void put(double v) { fields.push_back(csv_field(v)); }
+  void put(std::int64_t v) { fields.push_back(std::to_string(v)); }
+  void put(const std::string& v) { fields.push_back(csv_field(v)); }
+  template <class... T>
+  void add(const T&... values) {
+    (put(values), ...);
+  }
+};
+
+// The Enskog mean free time of each species in a run, from its measured temperatures.
+std::vector<double> enskog_free_times(const RunResult& r, const edmd::SystemParams& system) {
+  std::vector<double> density, temperature, out;
+  for (std::size_t s = 0; s < r.time_scales.size(); ++s) {
+    density.push_back(double(r.time_scales[s].beads) / (system.box * system.box));
+    temperature.push_back(r.time_scales[s].temperature);
+  }
+  for (std::size_t s = 0; s < r.time_scales.size(); ++s)
+    out.push_back(edmd::enskog_mean_free_time(s, density, temperature, r.area_fraction));
+  return out;
+}
+
+// `scales`: the runs measured [time_scales].
+void write_runs_csv(const fs::path& path, Metadata metadata, const std::vector<Point>& points,
+                    const std::vector<std::string>& species, bool scales, const edmd::SystemParams& system) {
+  std::string columns =
+      "f, gamma, run (1-based), seed; area_fraction: of the run's beads (N pi / 4 / L^2), H: the gap's travel; t_end: "
+      "the run's end (before run.t_end if it stopped early); stopped_early: 1 where run.early_stop_hold ended it; "
+      "verdict_time: the time of the sample the verdict is taken from; S, S_relabelled_mean: the segregation "
+      "statistic and its mean over random relabellings there; ratio = S/S_relabelled_mean; p_value, confidence = "
+      "1 - p; segregated: the verdict (1/0); L: the characteristic length (bead diameters); events, collisions (pair + "
+      "plate), tc_interventions (collisions made elastic by the TC model), invariant_checks passed, max_overlap, "
+      "max_plate_penetration; program: the build that ran it";
+  if (scales)
+    columns += "; per species s, over [time_scales.from x t_end, t_end]: tau2_s, the mean free time between "
+               "bead-bead collisions (time units; inf without any); tau2_enskog_s, Enskog's for disks at the run's area "
+               "fraction and measured temperatures; tau1_s, the mean time back to the period-1 orbit after a "
+               "collision (censored exponential estimate; inf if no bead got back); recovered_s, the share of "
+               "collisions after which the bead got back before its next; temperature_s, the mean horizontal "
+               "(vx^2 + vy^2)/2; collisions_s, the bead-collisions counted; locked_s, the share of plate impacts that "
+               "end a period-1 return (one period after the last on that plate, one on the other between); phase_s, "
+               "the circular mean plate phase of the locked bottom impacts (rad, in [0, 2 pi)), phase_spread_s its "
+               "1 - R";
+  metadata.push_back({"columns", columns, ""});
+  std::vector<std::string> header = {"f", "gamma", "run", "seed", "area_fraction", "H", "t_end", "stopped_early",
+                                     "verdict_time", "S", "S_relabelled_mean", "ratio", "p_value", "confidence",
+                                     "segregated", "L", "events", "collisions", "tc_interventions", "invariant_checks",
+                                     "max_overlap", "max_plate_penetration", "program"};
+  if (scales)
+    for (const auto& name : species)
+      for (const char* c : {"tau2_", "tau2_enskog_", "tau1_", "knocked_off_", "temperature_", "collisions_", "locked_",
+                            "phase_", "phase_spread_"})
+        header.push_back(c + name);
+  CsvWriter csv(path, metadata, header);
+  for (const auto& p : points)
+    for (const auto* r : p.runs) {
+      RowFields row;
+      row.add(r->frequency, r->amplitude, std::int64_t(r->run + 1), std::int64_t(r->seed), r->area_fraction, r->room,
+              r->time, std::int64_t(r->stopped_early), r->verdict_time, r->statistic, r->relabelled_mean,
+              r->verdict.ratio, r->verdict.p_value, r->verdict.confidence, std::int64_t(r->verdict.segregated),
+              r->length, r->events, r->collisions, r->tc_interventions, r->checks_passed, r->max_overlap,
+              r->max_penetration, r->program);
+      if (scales) {
+        const std::vector<double> enskog = enskog_free_times(*r, system);
+        for (std::size_t s = 0; s < species.size(); ++s) {
+          const edmd::SpeciesTimeScales t = s < r->time_scales.size() ? r->time_scales[s] : edmd::SpeciesTimeScales{};
+          row.add(t.mean_free_time(), s < enskog.size() ? enskog[s] : kNaN, t.return_time(), t.knock_off_fraction(),
+                  t.temperature, t.collisions, t.locked_fraction(), t.locked_phase(), t.locked_phase_spread());
+        }
+      }
+      csv.row_fields(row.fields);
+    }
+  csv.close();
+}
+
+// A row per verdict sample of every run (with verdict.history_interval > 0).
+void write_history_csv(const fs::path& path, Metadata metadata, const std::vector<Point>& points) {
   metadata.push_back({"columns",
-                      "f, gamma, run (1-based), seed; t_end: the run's end; verdict_time: the time of the sample the "
-                      "verdict is taken from (t_end); S, S_relabelled_mean: the segregation statistic and its mean "
-                      "over random relabellings there; ratio = S/S_relabelled_mean; "
-                      "p_value, confidence = 1 - p; segregated: the verdict (1/0); L: the characteristic length "
-                      "(bead diameters); events, collisions (pair + plate), tc_interventions (collisions made "
-                      "elastic by the TC model), invariant_checks passed, max_overlap, max_plate_penetration",
+                      "f, gamma, run (1-based), seed; time: of the sample; ratio: S/S_relabelled_mean there; "
+                      "segregated: the verdict it gives (1/0: S above every relabelling and ratio > verdict.threshold)",
                       ""});
-  CsvWriter csv(path, metadata,
-                {"f", "gamma", "run", "seed", "t_end", "verdict_time", "S", "S_relabelled_mean", "ratio", "p_value", "confidence",
-                 "segregated", "L", "events", "collisions", "tc_interventions", "invariant_checks", "max_overlap",
-                 "max_plate_penetration"});
+  CsvWriter csv(path, metadata, {"f", "gamma", "run", "seed", "time", "ratio", "segregated"});
   for (const auto& p : points)
     for (const auto* r : p.runs)
-      csv.row(r->frequency, r->amplitude, std::int64_t(r->run + 1), std::int64_t(r->seed), r->time, r->verdict_time, r->statistic,
-              r->relabelled_mean, r->verdict.ratio, r->verdict.p_value, r->verdict.confidence,
-              std::int64_t(r->verdict.segregated), r->length, r->events, r->collisions, r->tc_interventions,
-              r->checks_passed, r->max_overlap, r->max_penetration);
+      for (std::size_t k = 0; k < r->history_time.size(); ++k)
+        csv.row(r->frequency, r->amplitude, std::int64_t(r->run + 1), std::int64_t(r->seed), r->history_time[k],
+                r->history_ratio[k], std::int64_t(r->history_segregated[k]));
   csv.close();
 }
 
@@ -531,6 +689,9 @@ std::vector<double> grid_values(const SceneDocument& doc, const char* key) {
 struct Sweep {
   SimulateScene scene;
   edmd::SegregationOptions verdict;  ///< [verdict]: the segregation observer each run has
+  std::optional<edmd::TimeScaleOptions> time_scales;  ///< [time_scales], when the scene has it
+  double early_stop_hold = 0.0;                       ///< run.early_stop_hold
+  double history_interval = 0.0;                      ///< verdict.history_interval
   std::vector<std::string> names;    ///< in the scene's order: the prediction's first species is names[0]
   std::vector<double> frequencies, amplitudes;  ///< the grid, sorted
   ThreadJobsOptions jobs;
@@ -560,6 +721,21 @@ Sweep read_sweep(const SceneDocument& doc, const PhaseFlags& flags) {
       doc.validate_with([&] { p.validate(); }, {{"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
                                                 {"drive.amplitude", fmt::format("grid.amplitudes[{}]", j)}});
     }
+  sweep.history_interval = doc.number("verdict.history_interval");
+  sweep.early_stop_hold = doc.number("run.early_stop_hold");
+  if (sweep.early_stop_hold > 0.0 && sweep.history_interval == 0.0)
+    doc.fail("run.early_stop_hold",
+             fmt::format("key 'run.early_stop_hold' = {} needs verdict.history_interval > 0: the verdict is taken at "
+                         "t_end only, so there is no verdict to hold before it",
+                         format_number(sweep.early_stop_hold)));
+  if (doc.has("time_scales")) {
+    edmd::TimeScaleOptions& o = sweep.time_scales.emplace();
+    o.start = doc.number("time_scales.from") * scene.t_end;
+    o.interval = (scene.t_end - o.start) / double(doc.integer("time_scales.samples"));
+    o.lock_tolerance = doc.number("time_scales.lock_tolerance");
+    doc.validate_with([&] { o.validate(); }, {{"time_scales.start", "time_scales.from"},
+                                              {"time_scales.interval", "time_scales.samples"}});
+  }
   sweep.jobs = ThreadJobsOptions{.threads = flags.jobs};
   sweep.jobs.validate();
   const double sweep_runs = double(frequencies.size()) * double(amplitudes.size()) * double(scene.runs);
@@ -689,6 +865,7 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& result
     unwritten = false;
   };
   std::vector<std::optional<RunResult>> finished(todo.size());
+  const RunSetup setup{scene, sweep.verdict, sweep.time_scales, sweep.early_stop_hold};
   ThreadJobsOptions job_options = sweep.jobs;
   job_options.interrupt = &stop_signal_flag();  // SIGTERM, SIGINT, SIGHUP: the runs under way are abandoned
   ThreadJobs jobs(job_options);
@@ -697,7 +874,7 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& result
     jobs.run(
         todo.size(),
         [&](std::size_t i, const JobContext& context) {
-          finished[i] = run_task(scene, sweep.verdict, todo[i], [&](double dt) {
+          finished[i] = run_task(setup, todo[i], [&](double dt) {
             const JobLock lock(context.shared);
             done += dt;
             progress.update(done);
@@ -752,7 +929,9 @@ std::vector<fs::path> write_sweep_outputs(const SceneDocument& doc, const Sweep&
   metadata.push_back({"prediction.max_error", fmt::format("{:.3g}", map.max_error), "bead diameters"});
   batch.track_as("phase-diagram " + scene.name);
   write_points_csv(batch.stage("phase_diagram.csv"), metadata, points, sweep.names);
-  write_runs_csv(batch.stage("phase_diagram_runs.csv"), metadata, points);
+  write_runs_csv(batch.stage("phase_diagram_runs.csv"), metadata, points, sweep.names, sweep.time_scales.has_value(),
+                 scene.system);
+  if (sweep.history_interval > 0.0) write_history_csv(batch.stage("phase_diagram_history.csv"), metadata, points);
   if (sweep.gnuplot) {
     const FigureOptions fig = read_figure_options(doc, "observe.figure");
     const double key_top = doc.number("observe.figure.gamma_max");

@@ -178,6 +178,10 @@ SegregationTables make_tables() {
   for (const auto& k : verdict_keys)
     if (k.name != "interval" && k.name != "start") end_verdict_keys.push_back(k);
   end_verdict_keys.push_back(relabel_seed);
+  end_verdict_keys.push_back(number_key(
+      "history_interval", 0.0, Range::at_least(0), "time units",
+      "0: the verdict is taken at t_end only; > 0: also every this long before (run.t_end must be a whole number of "
+      "them), for the verdict's history and run.early_stop_hold"));
   TableSpec verdict = table_spec(
       "verdict",
       "the segregated/mixed verdict of each run, taken at its end: S, the occupancy-weighted mean square of psi = "
@@ -205,9 +209,20 @@ Request read_request(const SceneDocument& doc, const SimulateScene& scene, bool 
   edmd::SegregationOptions& o = r.options;
   const auto key = [&](const char* leaf) { return seg_table + "." + leaf; };
   o.tile = doc.number(key("tile"));
-  // The sweep samples once, at t_end (the verdict's time); simulate on its grid of times.
-  o.interval = sweep ? scene.t_end : doc.number(key("interval"));
-  o.start = sweep ? scene.t_end : doc.number(key("start"));
+  // The sweep samples at t_end (the verdict's time), and every verdict.history_interval
+  // before it when asked; simulate on its grid of times.
+  const double history = sweep ? doc.number(key("history_interval")) : 0.0;
+  o.interval = sweep ? (history > 0.0 ? history : scene.t_end) : doc.number(key("interval"));
+  o.start = sweep ? o.interval : doc.number(key("start"));
+  if (history > 0.0) {
+    // The last sample must fall on t_end itself (scheduled() snaps within a rounding).
+    constexpr double kWholeNumber = 1e-9;  // relative: far above k * interval's rounding, far below one sample
+    const double samples = scene.t_end / history;
+    if (samples > 1e6 || std::abs(samples - std::round(samples)) > kWholeNumber * samples || samples < 1.0)
+      doc.fail_out_of_range(key("history_interval"), format_number(history),
+                            fmt::format("0, or run.t_end = {} over a whole number of samples from 1 to 1e6",
+                                        format_number(scene.t_end)));
+  }
   o.end = scene.t_end;
   o.relabellings = int(doc.integer(key("relabellings")));
   o.threshold = doc.number(key("threshold"));

@@ -79,6 +79,14 @@ struct PlateImpact {
   bool starts_riding = false;
 };
 
+/// The revision of the trajectories the simulator computes: bumped by any change that alters
+/// a run's events or states in any bit (a new event rule, reordered arithmetic, another random
+/// stream). Finished runs are reused across builds only within one revision (the sweeps'
+/// checkpoints carry it instead of the program's version); tests/edmd/trajectory_revision_test
+/// pins a run's final state to it, so a change that moves trajectories fails there until
+/// the revision is bumped.
+inline constexpr std::uint32_t kTrajectoryRevision = 1;
+
 class Simulation;
 
 /// Output plugins subscribe to the event loop; each is called only for what it asks.

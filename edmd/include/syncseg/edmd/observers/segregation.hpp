@@ -66,6 +66,10 @@ struct Verdict {
   std::string report() const;
 };
 
+/// The verdict a sample gives (as SegregationObserver::verdict() for the last one): S above
+/// every relabelled value and S / mean(S_relabelled) > threshold.
+bool is_segregated(const SegregationSample& s, double threshold) noexcept;
+
 class SegregationObserver : public Observer {
  public:
   SegregationObserver(const SystemParams& params, SegregationOptions options);
