@@ -42,6 +42,10 @@ add_dependencies(tools_simulate_test syncseg)
 syncseg_add_test(tools_phase_diagram_test SOURCES tools_phase_diagram_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_test syncseg)
+# What phase-diagram records of each run: history, time scales, the early stop.
+syncseg_add_test(tools_phase_diagram_records_test SOURCES tools_phase_diagram_records_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_phase_diagram_records_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_phase_diagram_records_test syncseg)
 # Issue 16's faults of runs that share a folder, and of signals, end to end (the program).
 foreach(name tools_regression_shared_folder_test tools_regression_foreign_checkpoint_test
         tools_regression_stop_signals_test)

@@ -378,7 +378,8 @@ std::optional<RunResult> run_task(const RunSetup& setup, const Task& task, const
     if (setup.early_stop_hold > 0.0 && !seg.samples().empty()) {
       const auto& samples = seg.samples();
       const std::size_t since = verdict_held_since(samples, setup.verdict.threshold);
-      if (samples.back().time - samples[since].time >= setup.early_stop_hold) {
+      // Held "this long" up to the samples' rounding (0.6 - 0.2 is an ulp short of 0.4).
+      if (samples.back().time - samples[since].time >= setup.early_stop_hold - kEndSnap * scene.t_end) {
         r.stopped_early = true;
         advance(scene.t_end - reported);  // the progress line counts the time not run as done
         break;
