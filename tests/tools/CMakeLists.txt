@@ -80,3 +80,5 @@ endforeach()
 add_test(NAME tools_layers_test
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_check.cmake)
 set_tests_properties(tools_layers_test PROPERTIES LABELS tools)
+# `report accuracy`'s measurements: the elastic energy balance, one bead against core, the spread over seeds.
+syncseg_add_test(tools_report_accuracy_test SOURCES tools_report_accuracy_test.cpp LIBS syncseg_tools)
