@@ -98,6 +98,15 @@ std::string field_names() {
 
 SystemParams paper_bilayer() { return SystemParams{}; }
 
+core::BeadPlateParams bead_plate_params(const SystemParams& p, std::size_t species) {
+  core::BeadPlateParams bp;
+  bp.drive = p.drive;
+  bp.room = p.room;
+  bp.gravity = p.gravity;
+  bp.restitution = p.restitution.plate.at(species);
+  return bp;
+}
+
 SystemParams elastic_cube(std::int64_t n, double packing_fraction, std::uint64_t seed) {
   core::require_in_closed("packing_fraction", packing_fraction, 1e-6, 0.45);
   SystemParams p;

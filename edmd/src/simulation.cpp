@@ -46,11 +46,7 @@ void Simulation::set_up() {
   params_.validate();
   gravity_ = geometry_ == Geometry::Bilayer ? params_.gravity : 0.0;
   if (geometry_ == Geometry::Bilayer) {
-    core::BeadPlateParams bp;
-    bp.drive = params_.drive;
-    bp.room = params_.room;
-    bp.gravity = params_.gravity;
-    bp.restitution = 0.5;  // unused by the contact solver
+    const core::BeadPlateParams bp = bead_plate_params(params_);  // its restitution is unused here
     contact_ = std::make_unique<core::ContactSolver>(bp);
     plates_ = core::PlateMotion::of(bp);
     omega_ = params_.drive.omega();

@@ -76,12 +76,7 @@ Run run_edmd(const SystemParams& p, double periods) {
 }
 
 std::vector<core::BounceEvent> run_core(const SystemParams& p, const Simulation::BeadView& b0, double periods) {
-  core::BeadPlateParams bp;
-  bp.drive = p.drive;
-  bp.room = p.room;
-  bp.gravity = p.gravity;
-  bp.restitution = p.restitution.plate[0];
-  const core::BounceEngine engine(bp);
+  const core::BounceEngine engine(bead_plate_params(p));
   core::BeadState state = engine.flying(b0.z, b0.vz, core::Instant{});
   core::RunSummary summary;
   const auto events = engine.events(state, periods, &summary);

@@ -82,3 +82,5 @@ add_test(NAME tools_layers_test
 set_tests_properties(tools_layers_test PROPERTIES LABELS tools)
 # `report accuracy`'s measurements: the elastic energy balance, one bead against core, the spread over seeds.
 syncseg_add_test(tools_report_accuracy_test SOURCES tools_report_accuracy_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_report_accuracy_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_report_accuracy_test syncseg)

@@ -15,6 +15,7 @@
 #include "syncseg/tools/commands/report/accuracy.hpp"
 #include "syncseg/tools/commands/report/accuracy_edmd.hpp"
 #include "syncseg/tools/io/output.hpp"
+#include "cli_workspace.hpp"
 
 using namespace syncseg;
 using namespace syncseg::tools;
@@ -157,4 +158,24 @@ TEST_CASE("the work-precision CSV names its reference and holds one row per poin
   CHECK(csv.find("m,tc=0,3,0.5,") != std::string::npos);
   CHECK(!std::filesystem::exists(dir / "demo_work_precision.png"));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("report accuracy end to end: bad input exits 2 writing nothing, a section writes its CSV", "[report_accuracy]") {
+  const syncseg_test::Workspace ws("report_accuracy");
+  const auto bad = ws.run("report accuracy --section nonsense --out o");
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("--section") != std::string::npos);
+  CHECK(bad.err.find("allowed edmd_energy, edmd_one_bead, statistics") != std::string::npos);
+  CHECK(syncseg_test::lines_of(bad.err).size() == 1);
+  CHECK(!std::filesystem::exists(ws.dir() / "o"));
+  CHECK(ws.run("report accuracy --jobs -1 --out o").status == 2);
+  CHECK(!std::filesystem::exists(ws.dir() / "o"));
+
+  const auto good = ws.run("report accuracy --section edmd_one_bead --no-figures -q --out o");
+  REQUIRE(good.status == 0);
+  CHECK(good.out.find("--full would take about") != std::string::npos);
+  const std::string csv = syncseg_test::read_all(ws.dir() / "o" / "edmd_one_bead_work_precision.csv");
+  CHECK(syncseg_test::data_rows(csv).size() == 1 + 3 * 5);  // the column row, 3 drives x 5 tc
+  CHECK(!std::filesystem::exists(ws.dir() / "o" / "edmd_one_bead_work_precision.png"));
+  CHECK(!std::filesystem::exists(ws.dir() / "o" / "edmd_energy_work_precision.csv"));
 }

@@ -84,6 +84,10 @@ std::uint64_t fingerprint(const SystemParams& p);
 /// The names visit_fields lists, comma-separated: what a refused fingerprint may differ in.
 std::string field_names();
 
+/// The one-bead problem (core's parameters) of species `species` in the bilayer `p`: its
+/// drive, room and gravity, and that species' plate restitution.
+core::BeadPlateParams bead_plate_params(const SystemParams& p, std::size_t species = 0);
+
 /// The paper's bilayer: 3136 beads, half A (ε 0.5), half B (ε 0.8), L = 60, h = 1.5,
 /// Γ = 0.1, f = 50, ε_AA = 0.5, ε_BB = 0.8, ε_AB = 0.7.
 SystemParams paper_bilayer();

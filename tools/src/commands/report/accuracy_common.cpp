@@ -16,6 +16,7 @@
 #include "syncseg/tools/commands/report/accuracy.hpp"
 #include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/gnuplot.hpp"
+#include "syncseg/tools/io/run_info.hpp"
 #include "syncseg/tools/jobs/jobs.hpp"
 
 namespace syncseg::tools {
@@ -32,6 +33,12 @@ std::string SectionSummary::report() const {
                               format_duration(full_seconds_estimate));
   for (const auto& line : lines) s += "\n  " + line;
   return s;
+}
+
+Metadata section_metadata(const AccuracyOptions& options, const std::string& section) {
+  Metadata m = options.invocation ? run_metadata(*options.invocation, "") : Metadata{};
+  m.push_back({"section", section, ""});
+  return m;
 }
 
 double seconds_per_call(const std::function<void()>& call, double min_block) {

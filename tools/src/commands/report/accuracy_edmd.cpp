@@ -11,6 +11,7 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -109,12 +110,7 @@ OneBeadComparison one_bead_phase_error(const edmd::SystemParams& params, double 
   if (sim.run_until(periods * params.period()) != edmd::RunStatus::Completed)
     throw RunError(fmt::format("the one-bead run failed: {}", sim.report()));
 
-  core::BeadPlateParams bp;
-  bp.drive = params.drive;
-  bp.room = params.room;
-  bp.gravity = params.gravity;
-  bp.restitution = params.restitution.plate[0];
-  const core::BounceEngine engine(bp);
+  const core::BounceEngine engine(edmd::bead_plate_params(params));
   core::BeadState state = engine.flying(start.z, start.vz, core::Instant{});
   core::RunSummary summary;
   const auto events = engine.events(state, periods, &summary);
@@ -159,6 +155,24 @@ constexpr std::uint64_t kSeeds = 3;  // the repeats of each point: medians over 
 
 std::string tc_label(double tc) { return tc == 0.0 ? "tc=0" : fmt::format("tc={}", format_number(tc)); }
 
+// A point from its seeds' runs: seconds and events/s as medians, the error as the median
+// of `medians` and the largest of `maxima`.
+WorkPrecisionRow seeds_row(std::string method, std::string setting, const std::vector<double>& seconds,
+                           const std::vector<double>& medians, const std::vector<double>& maxima,
+                           std::string reference, double value, const std::vector<double>& rates) {
+  WorkPrecisionRow r;
+  r.method = std::move(method);
+  r.setting = std::move(setting);
+  r.repeats = std::int64_t(seconds.size());
+  r.seconds = median_of(seconds);
+  r.error_median = median_of(medians);
+  r.error_max = *std::max_element(maxima.begin(), maxima.end());
+  r.reference = std::move(reference);
+  r.value = value;
+  r.events_per_second = median_of(rates);
+  return r;
+}
+
 }  // namespace
 
 SectionSummary run_edmd_energy(const AccuracyOptions& options, OutputBatch& batch) {
@@ -197,16 +211,10 @@ SectionSummary run_edmd_energy(const AccuracyOptions& options, OutputBatch& batc
         point_rides += b.ride_starts;
       }
       rides += point_rides;
-      WorkPrecisionRow r;
-      r.method = fmt::format("N={} {}", c.beads, c.amplitude == 0.0 ? "plates standing" : "plates moving (G=0.1)");
-      r.setting = tc_label(tc);
-      r.repeats = std::int64_t(kSeeds);
-      r.seconds = median_of(seconds);
-      r.error_median = median_of(errors);
-      r.error_max = *std::max_element(errors.begin(), errors.end());
-      r.reference = "exact balance E(t)-E(0)=W (plates' work from the impacts)";
-      r.value = double(point_rides);
-      r.events_per_second = median_of(rates);
+      const WorkPrecisionRow r = seeds_row(
+          fmt::format("N={} {}", c.beads, c.amplitude == 0.0 ? "plates standing" : "plates moving (G=0.1)"),
+          tc_label(tc), seconds, errors, errors, "exact balance E(t)-E(0)=W (plates' work from the impacts)",
+          double(point_rides), rates);
       worst = std::max(worst, r.error_max);
       if (tc == 1e-5) worst_default_tc = std::max(worst_default_tc, r.error_max);
       rows.push_back(r);
@@ -214,8 +222,7 @@ SectionSummary run_edmd_energy(const AccuracyOptions& options, OutputBatch& batc
     }
   }
   progress.finish();
-  Metadata m = options.invocation ? run_metadata(*options.invocation, "") : Metadata{};
-  m.push_back({"section", "edmd_energy", ""});
+  Metadata m = section_metadata(options, "edmd_energy");
   m.push_back({"physics", "elastic limit: one species, eps = 1 for plates and pairs, f = 50, H = 0.5, paper's area density", ""});
   m.push_back({"t_end", format_number(t_end), "time units"});
   m.push_back({"error", "|E(t_end) - E(0) - W| / max(E(0), E(t_end)), E = sum |v|^2/2 + g z, W = sum over plate impacts of (v_after^2 - v_before^2)/2", ""});
@@ -273,22 +280,13 @@ SectionSummary run_edmd_one_bead(const AccuracyOptions& options, OutputBatch& ba
         impacts += cmp.impacts, reference_impacts += cmp.reference_impacts;
       }
       impact_counts.push_back(fmt::format("{}/{}", impacts, reference_impacts));
-      WorkPrecisionRow r;
-      r.method = c.what;
-      r.setting = tc_label(tc);
-      r.repeats = std::int64_t(kSeeds);
-      r.seconds = median_of(seconds);
-      r.error_median = median_of(medians);
-      r.error_max = *std::max_element(maxima.begin(), maxima.end());
-      r.reference = "core BounceEngine from the same initial state (nearest impact on the same plate)";
-      r.value = double(impacts) / double(reference_impacts);
-      r.events_per_second = median_of(rates);
-      rows.push_back(r);
+      rows.push_back(seeds_row(c.what, tc_label(tc), seconds, medians, maxima,
+                               "core BounceEngine from the same initial state (nearest impact on the same plate)",
+                               double(impacts) / double(reference_impacts), rates));
       progress.update(double(rows.size()));
     }
   progress.finish();
-  Metadata m = options.invocation ? run_metadata(*options.invocation, "") : Metadata{};
-  m.push_back({"section", "edmd_one_bead", ""});
+  Metadata m = section_metadata(options, "edmd_one_bead");
   m.push_back({"physics", "N = 1 in an L = 10 bilayer, f = 50, H = 0.5", ""});
   m.push_back({"periods", format_number(periods), "T"});
   m.push_back({"error", "|phase difference| (rad, wrapped) of each edmd plate impact to core's nearest impact on the "

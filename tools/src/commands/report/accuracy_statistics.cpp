@@ -137,8 +137,7 @@ SectionSummary run_statistics(const AccuracyOptions& options, OutputBatch& batch
                                       quantities[q], format_number(ends[e]), n, s.mean, s.standard_error,
                                       format_duration(seconds)));
       }
-  Metadata m = options.invocation ? run_metadata(*options.invocation, "") : Metadata{};
-  m.push_back({"section", "statistics", ""});
+  Metadata m = section_metadata(options, "statistics");
   m.push_back({"physics", fmt::format("fig6_segregated: Gamma = 0.1, f = 50, H = 0.5, eps A 0.5 B 0.8 AB 0.7, {} beads, "
                                       "L = {}", beads, format_number(base.box)), ""});
   m.push_back({"segregation", "tile 3, interval 1, 199 relabellings; L(t) fitted from t = 2 to t_end", ""});

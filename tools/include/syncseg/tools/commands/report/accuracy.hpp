@@ -60,6 +60,10 @@ struct WorkPrecisionFigure {
   bool error_bars = false;
 };
 
+/// The header every section's CSV starts with: the run's (when options.invocation is set)
+/// and `section = <section>`.
+Metadata section_metadata(const AccuracyOptions& options, const std::string& section);
+
 /// Stage <section>_work_precision.csv (the header says what the error and its reference
 /// are) and, when options.gnuplot is set, <section>_work_precision.png: one line per
 /// method, points labelled with the setting, drawn as `figure` says.
