@@ -79,7 +79,8 @@ add_library(syncseg_tools STATIC
   src/commands/bench/contact_reference.cpp
   src/commands/bench/core.cpp
   src/commands/bench/ps.cpp
-  src/commands/bench/edmd.cpp)
+  src/commands/bench/edmd.cpp
+  src/commands/bench/python.cpp)
 target_compile_features(syncseg_tools PUBLIC cxx_std_20)
 # Headers are included as "syncseg/tools/<layer>/<file>.hpp", apart from the libraries'
 # "syncseg/core/...", "syncseg/edmd/...".
@@ -93,3 +94,12 @@ target_link_libraries(syncseg_tools
 add_executable(syncseg src/main.cpp)
 target_link_libraries(syncseg PRIVATE syncseg_tools $<BUILD_INTERFACE:syncseg_build_flags>)
 install(TARGETS syncseg RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The Python module (tools/python/): on when pybind11 and numpy are found. Not under the
+# sanitizers: an instrumented extension needs the ASan runtime preloaded into python3.
+option(SYNCSEG_PYTHON "Build the syncseg Python module (pybind11-dev, python3-numpy)" ON)
+if(SYNCSEG_PYTHON AND SYNCSEG_SANITIZE)
+  message(STATUS "syncseg Python module: off under SYNCSEG_SANITIZE")
+elseif(SYNCSEG_PYTHON)
+  add_subdirectory(python)
+endif()

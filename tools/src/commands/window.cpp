@@ -39,16 +39,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using core::kNaN;
 
-const TableSpec& window_scene_schema() {
-  static const TableSpec schema = [] {
-    TableSpec root;
-    root.keys = ps_root_keys("syncseg window");
-    root.tables = {ps_drive_table(false), ps_gap_table(),         ps_species_table({"A"}),
-                   ps_window_table(),     ps_attractor_table(true), ps_output_table(true)};
-    return root;
-  }();
-  return schema;
-}
 
 struct WindowFlags {
   std::string scene;
@@ -356,6 +346,17 @@ void run_window(const WindowFlags& flags, const Invocation& invocation) {
 }
 
 }  // namespace
+
+const TableSpec& window_scene_schema() {
+  static const TableSpec schema = [] {
+    TableSpec root;
+    root.keys = ps_root_keys("syncseg window");
+    root.tables = {ps_drive_table(false), ps_gap_table(),         ps_species_table({"A"}),
+                   ps_window_table(),     ps_attractor_table(true), ps_output_table(true)};
+    return root;
+  }();
+  return schema;
+}
 
 void register_window(CLI::App& app, const Invocation& invocation) {
   auto flags = std::make_shared<WindowFlags>();

@@ -270,6 +270,10 @@ class Segregation final : public SceneObserver {
     sim.add_observer(of_run(scene, run));
   }
 
+  const edmd::Observer* edmd_observer(std::uint32_t run) const override {
+    return run < runs_.size() ? runs_[run].get() : nullptr;
+  }
+
   void save(BinaryWriter& w) const override {
     w.put(std::uint64_t(runs_.size()));
     for (const auto& s : runs_) w.put_string(observer_blob(s.get()));

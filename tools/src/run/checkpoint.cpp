@@ -40,6 +40,7 @@ const char* subcommand_of(std::uint32_t kind) noexcept {
   switch (kind) {
     case std::uint32_t(CheckpointKind::Simulate): return "simulate";
     case std::uint32_t(CheckpointKind::PhaseDiagram): return "phase-diagram";
+    case std::uint32_t(CheckpointKind::Python): return "the Python module's Simulation.save_checkpoint";
     default: return nullptr;
   }
 }

@@ -1,4 +1,4 @@
-// `syncseg bench`: the group of benchmarks; each lives in its own file (bench_core.cpp, bench_ps.cpp, bench_edmd.cpp).
+// `syncseg bench`: the group of benchmarks; each lives in its own file (bench_core.cpp, bench_ps.cpp, bench_edmd.cpp, python.cpp).
 
 #include "syncseg/tools/commands/commands.hpp"
 
@@ -10,6 +10,7 @@ void register_bench(CLI::App& app, const Invocation& invocation) {
   register_bench_core(*bench, invocation);
   register_bench_ps(*bench, invocation);
   register_bench_edmd(*bench, invocation);
+  register_bench_python(*bench, invocation);
 }
 
 }  // namespace syncseg::tools

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/scene/schema.hpp"
 
 namespace syncseg::tools {
 
@@ -17,6 +18,8 @@ void register_bounce(CLI::App& app, const Invocation& invocation);
 
 /// `syncseg window [scene.toml] [flags]`: PS windows in Gamma at three levels, per species.
 void register_window(CLI::App& app, const Invocation& invocation);
+/// The schema of a `syncseg window` scene (the Python module's window() checks its keywords by it).
+const TableSpec& window_scene_schema();
 
 /// `syncseg orbit [scene.toml] [flags]`: every period-1 orbit at one Gamma.
 void register_orbit(CLI::App& app, const Invocation& invocation);
@@ -41,5 +44,7 @@ void register_bench_core(CLI::App& bench, const Invocation& invocation);
 void register_bench_ps(CLI::App& bench, const Invocation& invocation);
 /// `syncseg bench edmd`: events/s and collisions/s of the event-driven simulator against N.
 void register_bench_edmd(CLI::App& bench, const Invocation& invocation);
+/// `syncseg bench python`: the Python module's call overhead against the C++ calls it wraps.
+void register_bench_python(CLI::App& bench, const Invocation& invocation);
 
 }  // namespace syncseg::tools

@@ -69,6 +69,9 @@ class SceneObserver {
   virtual void write_outputs(const OutputContext& out) const = 0;
   /// Its lines of the summary (unindented, one finding each).
   virtual std::vector<std::string> summary(const SimulateScene& scene) const = 0;
+  /// Its edmd observer of run `run` (null when it has none yet): what the Python module reads
+  /// a scene's observers' data from.
+  virtual const edmd::Observer* edmd_observer(std::uint32_t run) const = 0;
 
  private:
   FigureRequestOptions figure_;
@@ -112,6 +115,9 @@ class SingleSceneObserver : public SceneObserver {
   void save(BinaryWriter& w) const override { w.put_string(observer_blob(observer_.get())); }
   void load(const SimulateScene&, BinaryReader& r, std::uint32_t) override {
     load_observer_blob(observer_.get(), r.get_string(), what_);
+  }
+  const edmd::Observer* edmd_observer(std::uint32_t run) const override {
+    return run == 0 || !first_run_only_ ? observer_.get() : nullptr;
   }
 
  protected:

@@ -37,7 +37,8 @@ using edmd::fnv1a;
 
 /// Which subcommand wrote a checkpoint: the frame says so, and one subcommand refuses
 /// another's checkpoint by name (their payloads differ).
-enum class CheckpointKind : std::uint32_t { Simulate = 1, PhaseDiagram = 2 };
+/// Python: the `syncseg` Python module's Simulation.save_checkpoint (tools/python/).
+enum class CheckpointKind : std::uint32_t { Simulate = 1, PhaseDiagram = 2, Python = 3 };
 
 /// Frame `payload` (magic, version, kind, length, payload, checksum) and write it
 /// atomically to `path`, creating its directory. Throws RunError.
