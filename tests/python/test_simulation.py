@@ -10,25 +10,12 @@ from conftest import read_csv
 # A few hundred beads for a fraction of a second: a second or two of simulator time.
 SMALL_SCENE = """
 name = "small"
-[system]
-beads = 300
-box = 20.0
-seed = 3
-[run]
-t_end = 0.3
-checkpoint_interval = 0.1
-invariant_checks = 0.15
-[observe.plate_phases]
-bins = 12
-[observe.collision_angles]
-bins = 9
-[observe.segregation]
-tile = 4.0
-interval = 0.1
-relabellings = 19
-early_to = 0.1
-late_from = 0.2
-fit_from = 0.1
+system = { beads = 300, box = 20.0, seed = 3 }
+run = { t_end = 0.3, checkpoint_interval = 0.1, invariant_checks = 0.15 }
+[observe]
+plate_phases = { bins = 12 }
+collision_angles = { bins = 9 }
+segregation = { tile = 4.0, interval = 0.1, relabellings = 19, early_to = 0.1, late_from = 0.2, fit_from = 0.1 }
 """
 
 

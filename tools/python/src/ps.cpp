@@ -103,11 +103,7 @@ WindowResult find_window(const WindowArgs& a) {
 }
 
 ps::OrbitParams orbit_params(double eps, double H, double f, double g) {
-  ps::OrbitParams p;
-  p.restitution = eps;
-  p.room = H;
-  p.frequency = f;
-  p.gravity = g;
+  const ps::OrbitParams p{.restitution = eps, .room = H, .frequency = f, .gravity = g};
   p.validate();
   return p;
 }
@@ -286,11 +282,7 @@ void register_ps(py::module_& m) {
       [](double gamma, double eps, double H, double f, double g, int grid, double time_tolerance, double edge,
          bool polish) {
         const ps::OrbitParams p = orbit_params(eps, H, f, g);
-        ps::OrbitSolverOptions o;
-        o.grid = grid;
-        o.time_tolerance = time_tolerance;
-        o.edge = edge;
-        o.polish = polish;
+        const ps::OrbitSolverOptions o{.grid = grid, .time_tolerance = time_tolerance, .edge = edge, .polish = polish};
         o.validate();
         py::gil_scoped_release release;
         return ps::all_orbits(p, gamma, o);

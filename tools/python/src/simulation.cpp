@@ -55,20 +55,16 @@ std::shared_ptr<const Scene> load_scene(const std::string& path) {
 }
 
 py::dict segregation_data(const edmd::SegregationObserver& o) {
-  std::vector<double> time, statistic, relabelled_mean, relabelled_max, length;
-  for (const auto& s : o.samples()) {
-    time.push_back(s.time);
-    statistic.push_back(s.statistic);
-    relabelled_mean.push_back(s.relabelled_mean);
-    relabelled_max.push_back(s.relabelled_max);
-    length.push_back(s.length);
-  }
+  using Sample = edmd::SegregationSample;
   py::dict d;
-  d["time"] = to_array(time);
-  d["statistic"] = to_array(statistic);
-  d["relabelled_mean"] = to_array(relabelled_mean);
-  d["relabelled_max"] = to_array(relabelled_max);
-  d["length"] = to_array(length);
+  for (const auto& [key, member] : {std::pair{"time", &Sample::time}, std::pair{"statistic", &Sample::statistic},
+                                    std::pair{"relabelled_mean", &Sample::relabelled_mean},
+                                    std::pair{"relabelled_max", &Sample::relabelled_max},
+                                    std::pair{"length", &Sample::length}}) {
+    std::vector<double> column;
+    for (const auto& s : o.samples()) column.push_back(s.*member);
+    d[key] = to_array(column);
+  }
   d["field"] = to_array(o.field(), std::size_t(o.tiles()), std::size_t(o.tiles()));
   d["mobility_centres"] = to_array(o.mobility_centres());
   d["mobility_early"] = to_array(o.mobility(false));
@@ -380,20 +376,16 @@ edmd::SystemParams keyword_params(const std::vector<std::int64_t>& beads, const 
                                   const std::vector<double>& eps, const std::vector<std::vector<double>>& pairs,
                                   double gamma, double f, double H, double g, double box, double tc, double roughness,
                                   std::uint64_t seed, double initial_speed) {
-  edmd::SystemParams p;
-  p.counts = beads;
-  p.restitution.species = species;
-  p.restitution.plate = eps;
-  p.restitution.pair = pairs;
-  p.drive.amplitude = gamma;
-  p.drive.frequency = f;
-  p.room = H;
-  p.gravity = g;
-  p.box = box;
-  p.tc = tc;
-  p.roughness = roughness;
-  p.seed = seed;
-  p.initial_speed = initial_speed;
+  const edmd::SystemParams p{.drive = {.amplitude = gamma, .frequency = f},
+                             .room = H,
+                             .gravity = g,
+                             .box = box,
+                             .restitution = {.species = species, .plate = eps, .pair = pairs},
+                             .counts = beads,
+                             .tc = tc,
+                             .roughness = roughness,
+                             .seed = seed,
+                             .initial_speed = initial_speed};
   p.validate();
   return p;
 }
