@@ -14,7 +14,7 @@ set(syncseg_python_environment
     "PYTHONPATH=${PROJECT_BINARY_DIR}/tools/python"
     "SYNCSEG_CLI=$<TARGET_FILE:syncseg>"
     "SYNCSEG_BUILD_DIR=${PROJECT_BINARY_DIR}"
-    "SYNCSEG_PYTHON_INSTALL_DIR=${SYNCSEG_PYTHON_INSTALL_DIR}"
+    "SYNCSEG_PYTHON_INSTALL_DIR=${SYNCSEG_PYTHON_INSTALLED_AT}"
     "MPLBACKEND=Agg"
     "PYTHONDONTWRITEBYTECODE=1")  # no __pycache__ in the source tree
 foreach(unit IN LISTS syncseg_python_tests)

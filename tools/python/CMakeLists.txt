@@ -4,7 +4,7 @@
 # small pure-Python package syncseg/ (docstrings, type stubs, py.typed).
 #
 # Importable from the build tree with PYTHONPATH=<build>/tools/python; `cmake --install`
-# puts the package in the interpreter's site-packages (Python3_SITEARCH).
+# puts the package in the interpreter's site-packages under the install prefix.
 
 # Debian's python3-numpy and python3-pytest are for Debian's interpreter: prefer it to one
 # earlier on PATH (a pyenv shim) that has neither.
@@ -44,8 +44,19 @@ foreach(file IN LISTS syncseg_python_files)
   configure_file(${file} ${CMAKE_CURRENT_BINARY_DIR}/${file} COPYONLY)
 endforeach()
 
-set(SYNCSEG_PYTHON_INSTALL_DIR "${Python3_SITEARCH}" CACHE PATH
-    "where cmake --install puts the syncseg Python package (default: the interpreter's site-packages)")
+# Where `cmake --install` puts the package, relative to the install prefix: the interpreter's
+# own site-packages for this prefix (Debian: lib/python3.11/dist-packages under /usr/local, on
+# python3's path), so that a --prefix elsewhere (tests/consumer's) keeps it inside the prefix.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                OUTPUT_VARIABLE syncseg_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+cmake_path(IS_PREFIX CMAKE_INSTALL_PREFIX "${syncseg_platlib}" NORMALIZE syncseg_platlib_in_prefix)
+if(syncseg_platlib_in_prefix)
+  cmake_path(RELATIVE_PATH syncseg_platlib BASE_DIRECTORY ${CMAKE_INSTALL_PREFIX} OUTPUT_VARIABLE syncseg_site)
+else()
+  set(syncseg_site lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
+endif()
+set(SYNCSEG_PYTHON_INSTALL_DIR "${syncseg_site}" CACHE STRING
+    "where cmake --install puts the syncseg Python package, relative to the install prefix")
 install(TARGETS syncseg_python LIBRARY DESTINATION ${SYNCSEG_PYTHON_INSTALL_DIR}/syncseg)
 install(FILES ${syncseg_python_files} DESTINATION ${SYNCSEG_PYTHON_INSTALL_DIR}/syncseg)
 # `syncseg bench python` runs this interpreter on the build tree's package by default.
@@ -55,3 +66,4 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/tools/src/commands/bench/pytho
     "SYNCSEG_PYTHON_EXECUTABLE=\"${Python3_EXECUTABLE}\";SYNCSEG_PYTHON_MODULE_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
 # For the tests (tests/python/): the interpreter the module is built for.
 set(SYNCSEG_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "")
+set(SYNCSEG_PYTHON_INSTALLED_AT ${CMAKE_INSTALL_PREFIX}/${SYNCSEG_PYTHON_INSTALL_DIR} CACHE INTERNAL "")
