@@ -19,7 +19,7 @@ if(NOT Python3_FOUND OR NOT Python3_NumPy_FOUND OR NOT pybind11_FOUND)
 endif()
 message(STATUS "syncseg Python module: on (${Python3_EXECUTABLE}, pybind11 ${pybind11_VERSION})")
 
-pybind11_add_module(syncseg_python MODULE
+pybind11_add_module(syncseg_python MODULE NO_EXTRAS  # no LTO: the link stays seconds (the CI budget), the glue is thin
   src/module.cpp      # errors, signals, the module's assembly
   src/ps.cpp          # window, orbit, window_map, closed_forms
   src/bounce.cpp      # bounce: core's one-bead ensemble
