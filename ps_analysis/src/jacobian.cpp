@@ -1,6 +1,7 @@
 #include "syncseg/ps_analysis/jacobian.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -82,6 +83,8 @@ Multipliers multipliers(const Eigen::Matrix2d& D) {
   m.lambda[1] = small;
   m.max_modulus = std::max(std::abs(big), std::abs(small));
   m.margin = 1.0 + m.det - std::abs(m.trace);
+  for (const auto& l : m.lambda)
+    m.unit_distance = std::min({m.unit_distance, std::abs(l - 1.0), std::abs(l + 1.0)});
 
   // Condition numbers from right and left eigenvectors.
   Eigen::EigenSolver<Eigen::Matrix2d> right(D), left(D.transpose());
@@ -106,6 +109,9 @@ std::string Multipliers::report() const {
   out << "lambda = " << lambda[0].real() << (lambda[0].imag() >= 0 ? "+" : "") << lambda[0].imag() << "i, "
       << lambda[1].real() << (lambda[1].imag() >= 0 ? "+" : "") << lambda[1].imag() << "i; |lambda|max = "
       << max_modulus << (stable() ? " (stable)" : " (unstable)");
+  if (ill_conditioned())
+    out << "; ill-conditioned: a multiplier within " << unit_distance << " of +-1 (condition " << 1.0 / unit_distance
+        << ")";
   return out.str();
 }
 

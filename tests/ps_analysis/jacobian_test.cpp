@@ -286,6 +286,33 @@ TEST_CASE("condition numbers: 1 for normal matrices, the textbook value otherwis
   CHECK(previous > 1e3);
 }
 
+TEST_CASE("unit_distance and ill_conditioned: a multiplier chosen near +1 or -1 is flagged, one far from both is not",
+          "[jacobian]") {
+  // D = X diag(λ1, λ2) X⁻¹ with chosen multipliers: unit_distance is known from them. The
+  // tolerance is a few roundings of D's elements (|X| |X⁻¹| ~ 10) relative to the distance.
+  Eigen::Matrix2d X;
+  X << 1.0, 0.3, 0.2, 1.0;
+  const Eigen::Matrix2d Xi = X.inverse();
+  constexpr double kRoundingOfD = 1e-14;
+  for (const double distance : {1e-3, 1e-5, 1e-7, 1e-9}) {
+    for (const double sign : {1.0, -1.0}) {
+      const double lambda = sign * (1.0 - distance);
+      const Eigen::Matrix2d D = X * Eigen::Vector2d(lambda, 0.2).asDiagonal() * Xi;
+      const Multipliers m = multipliers(D);
+      INFO("lambda " << lambda << ": unit_distance " << m.unit_distance);
+      CHECK(std::abs(m.unit_distance - distance) <= kRoundingOfD);
+      CHECK(m.ill_conditioned() == (distance < Multipliers::kIllConditionedDistance));
+      CHECK((m.report().find("ill-conditioned") != std::string::npos) == m.ill_conditioned());
+    }
+  }
+  // Complex multipliers on a circle of radius 0.9 stay 0.1 or more from ±1.
+  Eigen::Matrix2d R;
+  R << 0.0, -0.81, 1.0, 0.0;  // λ = ±0.9i
+  const Multipliers rotation = multipliers(R);
+  CHECK(rotation.unit_distance == Approx(std::hypot(1.0, 0.9)).epsilon(1e-12));
+  CHECK_FALSE(rotation.ill_conditioned());
+}
+
 TEST_CASE("recovery_time: definition, and the decay of a perturbation in core's engine", "[jacobian]") {
   Multipliers m;
   m.max_modulus = std::exp(-1.0);

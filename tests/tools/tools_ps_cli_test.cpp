@@ -15,6 +15,8 @@
 #include <sstream>
 #include <string>
 
+#include <fmt/core.h>
+
 #include "cli_workspace.hpp"
 #include "syncseg/ps_analysis/precise_reference.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
@@ -443,4 +445,31 @@ TEST_CASE("the pinned window digits are the precise reference's to the printed d
   CHECK(printed("%g", a.stable_low) + " < Γ < " + printed("%g", a.unique_high) == kPinnedUniqueA6);
   CHECK(printed("%.7f", a.stable_low) + "-" + printed("%.7f", a.unique_high) == kPinnedUniqueA7);
   CHECK(printed("%.7f", b.stable_low) + "-" + printed("%.7f", b.unique_high) == kPinnedUniqueB7);
+}
+
+TEST_CASE("orbit says a multiplier within 1e-9 of -1 is ill-conditioned, and says nothing well inside the window") {
+  // Γ 1e-9 (relative) inside species A's period-doubling end, found by the library itself.
+  const syncseg::ps::WindowReport w = syncseg::ps::find_windows(syncseg::ps::OrbitParams{});
+  REQUIRE(w.stable);
+  REQUIRE(w.stable->high.kind == syncseg::ps::BoundaryKind::PeriodDoubling);
+  const double near_end = w.stable->high.gamma * (1.0 - 1e-9);
+  const Workspace ws("ps_orbit_ill_conditioned");
+  const Result text = ws.run(fmt::format("orbit --gamma {:.17g} --eps 0.5", near_end));
+  INFO(text.out << text.err);
+  REQUIRE(text.status == 0);
+  CHECK_THAT(text.out, Contains("ILL-CONDITIONED: a multiplier within"));
+  const Result json = ws.run(fmt::format("orbit --gamma {:.17g} --eps 0.5 --json", near_end));
+  REQUIRE(json.status == 0);
+  // (A second stable orbit exists there too, well conditioned: the unique level ends below.)
+  int flagged = 0;
+  const Json doc = parse_json(json.out);  // kept: a range-for over a temporary's member would dangle
+  for (const auto& o : doc.at("species").front().at("orbits"))
+    if (o.at("multipliers").at("ill_conditioned").get<bool>()) {
+      ++flagged;
+      CHECK(number_at(o, {"multipliers", "unit_distance"}) < 1e-7);
+    }
+  CHECK(flagged == 1);
+  const Result inside = ws.run("orbit --gamma 0.1 --eps 0.5");
+  REQUIRE(inside.status == 0);
+  CHECK_THAT(inside.out, !Contains("ILL-CONDITIONED"));
 }

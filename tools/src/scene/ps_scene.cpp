@@ -343,6 +343,8 @@ Json multipliers_json(const ps::Multipliers& m, double period) {
       {"det", m.det},
       {"condition", Json::array({m.condition[0], m.condition[1]})},
       {"margin", m.margin},
+      {"unit_distance", m.unit_distance},
+      {"ill_conditioned", m.ill_conditioned()},
       {"stable", m.stable()},
       {"recovery_time", ps::recovery_time(m, period)}};
 }
@@ -391,11 +393,18 @@ std::string orbit_text(const ps::Orbit& o, double period) {
 
 std::string multipliers_text(const ps::Multipliers& m, double period) {
   const double tau = ps::recovery_time(m, period);
-  return fmt::format("λ = {}, {}; |λ|max = {:.10g}; condition numbers {:.3g}, {:.3g}; τ1 = {}",
+  const std::string ill =
+      m.ill_conditioned()
+          ? fmt::format("; ILL-CONDITIONED: a multiplier within {:.2g} of ±1 (orbit condition number {:.2g}: "
+                        "the orbit and its stability verdict carry that many times the rounding)",
+                        m.unit_distance, 1.0 / m.unit_distance)
+          : std::string();
+  return fmt::format("λ = {}, {}; |λ|max = {:.10g}; condition numbers {:.3g}, {:.3g}; τ1 = {}{}",
                      complex_text(m.lambda[0]), complex_text(m.lambda[1]), m.max_modulus, m.condition[0],
                      m.condition[1],
                      std::isfinite(tau) ? fmt::format("{:.4g} ({:.3g} T)", tau, tau / period)
-                                        : std::string("none (|λ|max >= 1: a perturbation does not decay)"));
+                                        : std::string("none (|λ|max >= 1: a perturbation does not decay)"),
+                     ill);
 }
 
 std::string gamma_text(double gamma, double error) { return fmt::format("{:.12g} ± {:.2g}", gamma, error); }

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "syncseg/core/bounce_engine.hpp"
+#include "syncseg/core/constants.hpp"
 #include "syncseg/ps_analysis/orbit_equations.hpp"
 
 namespace syncseg::ps {
@@ -61,7 +62,19 @@ struct Multipliers {
   double condition[2] = {1.0, 1.0};
   /// Stability margin 1 + det - |trace| (for 0 < det < 1 both |λ| < 1 iff it is > 0).
   double margin = 0.0;
+  /// The least distance of a multiplier to +1 or -1. Its inverse is the condition number of
+  /// the orbit as a fixed point of the one-period map (near +1, where (I - D) is near
+  /// singular) or of its period-2 neighbour (near -1): a rounding δ in the orbit equations
+  /// moves the orbit by about δ / unit_distance.
+  double unit_distance = core::kInf;
   bool stable() const noexcept { return max_modulus < 1.0; }
+  /// A multiplier within kIllConditionedDistance of ±1: the orbit and its stability verdict
+  /// there rest on digits that rounding disturbs (reports say so).
+  bool ill_conditioned() const noexcept { return unit_distance < kIllConditionedDistance; }
+  /// 1e-6: at that distance an orbit carries 1e6 times the rounding of its equations (its
+  /// phases to ~1e-10), six digits lost; a window end's own orbit (a fold's or a period
+  /// doubling's) lies well inside it, an orbit 1e-3 away in Γ well outside.
+  static constexpr double kIllConditionedDistance = 1e-6;
   std::string report() const;
 };
 
