@@ -27,7 +27,7 @@ configure_file(src/cli/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sync
 
 # One library in layers; each layer includes only the layers listed before it (checked by
 # tests/tools/tools_layers_test): cli → io → scene → figures → run → observers → jobs →
-# commands.
+# report → commands.
 add_library(syncseg_tools STATIC
   # cli/: the program's conventions: errors and exit codes, text, the run's identity, progress.
   src/cli/text.cpp
@@ -66,6 +66,8 @@ add_library(syncseg_tools STATIC
   src/observers/segregation.cpp
   # jobs/: many independent runs (a sweep's) on threads, with their results collected.
   src/jobs/jobs.cpp
+  # report/: the cases the reports run (the tests run the same ones).
+  src/report/stability_cases.cpp
   # commands/: one file (or folder) per subcommand: flags -> scene -> library -> outputs.
   src/commands/bounce.cpp
   src/commands/window.cpp
@@ -79,7 +81,9 @@ add_library(syncseg_tools STATIC
   src/commands/bench/contact_reference.cpp
   src/commands/bench/core.cpp
   src/commands/bench/ps.cpp
-  src/commands/bench/edmd.cpp)
+  src/commands/bench/edmd.cpp
+  src/commands/report/report.cpp
+  src/commands/report/stability.cpp)
 target_compile_features(syncseg_tools PUBLIC cxx_std_20)
 # Headers are included as "syncseg/tools/<layer>/<file>.hpp", apart from the libraries'
 # "syncseg/core/...", "syncseg/edmd/...".

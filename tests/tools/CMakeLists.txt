@@ -19,6 +19,8 @@ syncseg_add_test(tools_regression_checkpoint_rename_error_test SOURCES tools_reg
                  LIBS syncseg_tools)
 syncseg_add_test(tools_contact_reference_test SOURCES tools_contact_reference_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_json_test SOURCES tools_json_test.cpp LIBS syncseg_tools)
+# The stiff and extreme cases of `syncseg report stability`, through the same case functions.
+syncseg_add_test(tools_stability_cases_test SOURCES tools_stability_cases_test.cpp LIBS syncseg_tools)
 # The observer bindings of `syncseg simulate`: schema, --observe, checkpoint places, resume.
 syncseg_add_test(tools_observers_test SOURCES tools_observers_test.cpp LIBS syncseg_tools)
 
@@ -65,6 +67,11 @@ syncseg_add_test(tools_regression_full_disk_test SOURCES tools_regression_full_d
                  SKIP_RETURN_CODE 77)
 target_include_directories(tools_regression_full_disk_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_regression_full_disk_test syncseg)
+
+# `syncseg report stability` end to end (one cheap case; the cases are tools_stability_cases_test's).
+syncseg_add_test(tools_report_cli_test SOURCES tools_report_cli_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_report_cli_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_report_cli_test syncseg)
 
 # Regressions of the program end to end (issue 16): one file per fault.
 foreach(regression output_name_length unwritable_output orbit_unresolved_amplitude note_before_error

@@ -3,7 +3,7 @@
 #   other or tools/; inside tools/ a layer includes only the layers before it in
 #   SYNCSEG_TOOLS_LAYERS. Run as: cmake -DROOT=<source dir> -P layers_check.cmake
 cmake_minimum_required(VERSION 3.20)
-set(SYNCSEG_TOOLS_LAYERS cli io scene figures run observers jobs commands)
+set(SYNCSEG_TOOLS_LAYERS cli io scene figures run observers jobs report commands)
 list(JOIN SYNCSEG_TOOLS_LAYERS " < " layer_order)
 
 set(allowed_core core)  # core/ includes only itself

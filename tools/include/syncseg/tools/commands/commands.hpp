@@ -42,4 +42,7 @@ void register_bench_ps(CLI::App& bench, const Invocation& invocation);
 /// `syncseg bench edmd`: events/s and collisions/s of the event-driven simulator against N.
 void register_bench_edmd(CLI::App& bench, const Invocation& invocation);
 
+/// `syncseg report <what>`: reports on the toolkit itself (commands/report/).
+void register_report(CLI::App& app, const Invocation& invocation);
+
 }  // namespace syncseg::tools
