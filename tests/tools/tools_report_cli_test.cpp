@@ -36,7 +36,7 @@ TEST_CASE("report stability runs the chosen cases and writes their table as CSV 
   CHECK_THAT(md, Contains("refused, as expected"));
 }
 
-TEST_CASE("report stability refuses a --case that names no case, before writing") {
+TEST_CASE("report stability refuses a --case that names no case, and --quick with --full, before writing") {
   const Workspace ws("report_stability_bad");
   const Result r = ws.run("report stability --case \"no such case\" --out rep -q");
   INFO(r.out << r.err);
@@ -46,4 +46,7 @@ TEST_CASE("report stability refuses a --case that names no case, before writing"
   CHECK_FALSE(std::filesystem::exists(ws.dir() / "rep"));
   const Result none = ws.run("report -q");
   CHECK(none.status == 2);  // a report must be named
+  const Result both = ws.run("report stability --quick --full --out rep -q");
+  CHECK(both.status == 2);  // one form at a time
+  CHECK_FALSE(std::filesystem::exists(ws.dir() / "rep"));
 }

@@ -801,7 +801,8 @@ std::vector<Case> build_cases() {
       "energy to rounding (" + num(kLongRunEnergyTolerance) + "), invariants at 20 checks", 120.0,
       [] { return long_run(kLongRunEvents); });
   add("long", "edmd 1e9 events", Engine::Edmd, "784 elastic beads, L = 30, standing plates",
-      "energy to rounding (" + num(kLongRunEnergyTolerance) + "), invariants at 20 checks", 3600.0,
+      "energy to rounding (" + num(kLongRunEnergyTolerance) + "), invariants at 20 checks",
+      4 * 3600.0,  // 1e9 events at 1e6/s take ~17 min; under a shared machine's load 2e5/s, 83 min
       [] { return long_run(kFullLongRunEvents); }, true);
   return list;
 }

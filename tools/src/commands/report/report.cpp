@@ -10,8 +10,8 @@ void register_report(CLI::App& app, const Invocation& invocation) {
   CLI::App* report = app.add_subcommand("report", "Reports on the toolkit itself: each runs its cases and writes a table.");
   report->require_subcommand(1);
   report->add_option("--out", flags->out, "folder for the report's files")->capture_default_str();
-  report->add_flag("--full", flags->full, "add the expensive cases");
-  report->add_flag("--quick", flags->quick, "leave out the slowest default cases");
+  CLI::Option* full = report->add_flag("--full", flags->full, "add the expensive cases");
+  report->add_flag("--quick", flags->quick, "leave out the slowest default cases")->excludes(full);
   report->add_flag("-q,--quiet", flags->quiet, "no progress on stderr");
   register_report_stability(*report, invocation, flags);
 }
