@@ -586,9 +586,10 @@ Outcome gravity_ratio_edmd_case(double ratio) {
 // ---------------------------------------------------------------------------------------------
 // The long run: elastic beads between standing plates, energy exact to rounding.
 
-/// Measured: 1.1e-12 over 1e7 events (8e6 collisions, 784 beads). Rounding as a random walk
-/// gives ~1e-11 at 1e9 events, a steady drift at that rate ~1e-10: 1e-9 holds either with 10×
-/// to spare, while a systematic loss of one rounding per collision (~5e-8 at 1e9) fails it.
+/// Measured: 1.14e-12 over 1e7 events (8e6 collisions, 784 beads) and 1.14e-11 over 1e8: the
+/// drift grows linearly (a bias of ~1.4e-19 per collision, not a random walk), so 1e9 events
+/// give ~1.1e-10, and 1e-9 holds with 9× to spare, while a loss of one rounding per collision
+/// (~1e-16 each, 5e-8 at 1e9) fails it.
 constexpr double kLongRunEnergyTolerance = 1e-9;
 
 }  // namespace
