@@ -8,6 +8,21 @@ find_package(tomlplusplus REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)  # phase-diagram runs its points on several threads
+# MPI (Debian's Open MPI, libopenmpi-dev): `mpirun -n N syncseg phase-diagram` hands the runs
+# to ranks. Optional: without it the program is the same but for that.
+# The C API, called from C++ (the project enables no C compiler; MPI's C++ bindings skipped).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  option(SYNCSEG_MPI "phase-diagram runs on MPI ranks under mpirun" ON)
+else()
+  option(SYNCSEG_MPI "phase-diagram runs on MPI ranks under mpirun" OFF)
+  message(STATUS "syncseg: MPI not found: phase-diagram runs on threads and shards only "
+                 "(apt-get install libopenmpi-dev openmpi-bin for mpirun)")
+endif()
+if(SYNCSEG_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "SYNCSEG_MPI=ON but MPI was not found: install libopenmpi-dev")
+endif()
 
 # The version stamped into every output header: PROJECT_VERSION plus `git describe`
 # when it is cheaply available at configure time (an empty string otherwise).
@@ -64,8 +79,9 @@ add_library(syncseg_tools STATIC
   src/observers/collision_angles.cpp
   src/observers/plate_phases.cpp
   src/observers/segregation.cpp
-  # jobs/: many independent runs (a sweep's) on threads, with their results collected.
+  # jobs/: many independent runs (a sweep's) on threads, MPI ranks or shards, with their results collected.
   src/jobs/jobs.cpp
+  src/jobs/distributed.cpp
   # commands/: one file (or folder) per subcommand: flags -> scene -> library -> outputs.
   src/commands/bounce.cpp
   src/commands/window.cpp
@@ -79,7 +95,8 @@ add_library(syncseg_tools STATIC
   src/commands/bench/contact_reference.cpp
   src/commands/bench/core.cpp
   src/commands/bench/ps.cpp
-  src/commands/bench/edmd.cpp)
+  src/commands/bench/edmd.cpp
+  src/commands/bench/sweep.cpp)
 target_compile_features(syncseg_tools PUBLIC cxx_std_20)
 # Headers are included as "syncseg/tools/<layer>/<file>.hpp", apart from the libraries'
 # "syncseg/core/...", "syncseg/edmd/...".
@@ -89,6 +106,11 @@ target_include_directories(syncseg_tools
 target_link_libraries(syncseg_tools
   PUBLIC syncseg::core syncseg::ps_analysis syncseg::edmd CLI11::CLI11 tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE $<BUILD_INTERFACE:syncseg_build_flags>)
+
+if(SYNCSEG_MPI)
+  target_compile_definitions(syncseg_tools PRIVATE SYNCSEG_HAVE_MPI=1)
+  target_link_libraries(syncseg_tools PRIVATE MPI::MPI_CXX)
+endif()
 
 add_executable(syncseg src/main.cpp)
 target_link_libraries(syncseg PRIVATE syncseg_tools $<BUILD_INTERFACE:syncseg_build_flags>)

@@ -42,6 +42,12 @@ add_dependencies(tools_simulate_test syncseg)
 syncseg_add_test(tools_phase_diagram_test SOURCES tools_phase_diagram_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_test syncseg)
+# phase-diagram beyond one process: MPI ranks (skipped, exit 77, without mpirun or MPI), shards and merge.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/distributed_build.hpp
+     CONTENT "#pragma once\n#define SYNCSEG_BUILT_WITH_MPI $<BOOL:${SYNCSEG_MPI}>\n")
+syncseg_add_test(tools_distributed_test SOURCES tools_distributed_test.cpp LIBS syncseg_tools SKIP_RETURN_CODE 77)
+target_include_directories(tools_distributed_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_distributed_test syncseg)
 # Issue 16's faults of runs that share a folder, and of signals, end to end (the program).
 foreach(name tools_regression_shared_folder_test tools_regression_foreign_checkpoint_test
         tools_regression_stop_signals_test)

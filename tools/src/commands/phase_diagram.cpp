@@ -14,6 +14,12 @@
 // holds the finished runs keyed by (f, Γ, k), so `--resume` after a kill, or after the
 // grid or the run count was changed, runs only what it does not hold. SIGTERM, SIGINT or
 // SIGHUP abandon the runs under way, checkpoint the finished ones and exit 75.
+//
+// Beyond one machine (jobs/distributed.hpp): under `mpirun -n N` rank 0 hands the runs to
+// ranks 1..N-1 (longest expected first), collects their results and alone writes the
+// checkpoint and the outputs; `--shard k/n` runs one share of the grid into
+// <output.dir>/shard-k-of-n/shard.bin, and `phase-diagram merge` joins the shards into the
+// outputs of a one-process sweep. The rows are the same whichever way the runs were done.
 
 #include <algorithm>
 #include <atomic>
@@ -47,6 +53,7 @@
 #include "syncseg/tools/io/gnuplot.hpp"
 #include "syncseg/tools/io/output.hpp"
 #include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/jobs/distributed.hpp"
 #include "syncseg/tools/jobs/jobs.hpp"
 #include "syncseg/tools/run/checkpoint.hpp"
 #include "syncseg/tools/run/folder_lock.hpp"
@@ -74,6 +81,8 @@ constexpr double kMaxSweepRuns = 1e6;
 // Seconds between checkpoint writes: each holds every finished run, so writing after every
 // run would cost O(runs^2) for a long sweep of short runs.
 constexpr double kCheckpointSeconds = 2.0;
+// A shard's runs: <output.dir>/shard-k-of-n/ (a folder each, so shards may run at once).
+constexpr const char* kShardFile = "shard.bin";
 
 // The paper's Fig. 7 axes, coarsely: f from 20 to 100, Γ from 0.05 to 0.3.
 const std::vector<double> kDefaultFrequencies = {20, 30, 50, 70, 100};
@@ -135,6 +144,8 @@ struct PhaseFlags {
   std::string scene;
   bool resume = false, no_figures = false, quiet = false, scene_keys = false;
   std::int64_t jobs = 0;
+  std::string shard;                ///< --shard k/n ("": the whole grid)
+  std::vector<std::string> shards;  ///< merge: shard files or folders
   std::vector<std::string> observe;
   SceneFlags keys;  ///< the flags that set scene keys
 };
@@ -146,6 +157,36 @@ struct Task {
   std::uint32_t run = 0;  ///< 0-based; seed = system.seed + run
   auto key() const { return std::make_tuple(frequency, amplitude, run); }
 };
+
+// A task as sent to an MPI rank.
+std::string task_payload(const Task& t) {
+  BinaryWriter w;
+  w.put(t.frequency);
+  w.put(t.amplitude);
+  w.put(t.run);
+  return w.take();
+}
+
+Task task_of(const std::string& payload) {
+  BinaryReader in(payload);
+  Task t;
+  t.frequency = in.get<double>();
+  t.amplitude = in.get<double>();
+  t.run = in.get<std::uint32_t>();
+  if (!in.done()) throw std::runtime_error("MPI: a corrupt task");
+  return t;
+}
+
+// A run's expected cost, to hand out the long runs first (only the order depends on it):
+// events grow with f (impacts per period) and with the layer's agitation Γω²/g. Fitted to
+// the events of 12 runs (60 beads to t = 0.5, f = 20 .. 200 x Γ = 0.05 .. 0.3; README,
+// "Sweeps on many machines"): events ∝ f^0.22 (1 + Γω²/g)^0.32, each run within 1.32x.
+constexpr double kFrequencyExponent = 0.22, kAgitationExponent = 0.32;
+double expected_cost(const Task& t, double gravity) {
+  const double omega = 2.0 * std::numbers::pi * t.frequency;
+  const double agitation = gravity > 0.0 ? t.amplitude * omega * omega / gravity : 0.0;
+  return std::pow(t.frequency, kFrequencyExponent) * std::pow(1.0 + agitation, kAgitationExponent);
+}
 
 struct RunResult {
   double frequency = 0.0, amplitude = 0.0;
@@ -263,15 +304,16 @@ std::string checkpoint_payload(const std::string& fingerprint, const Results& re
   return w.take();
 }
 
-Results restore(const std::string& fingerprint, const std::string& payload, const fs::path& path) {
+// `what_now`: the advice when refused (resuming: start afresh; merging: other shards).
+Results restore(const std::string& fingerprint, const std::string& payload, const fs::path& path,
+                const std::string& what_now = "refusing to resume: run without --resume to start afresh") {
   BinaryReader in(payload);
   try {
     if (in.get<std::uint32_t>() != kSweepCheckpointFormat) throw std::runtime_error("not a phase-diagram checkpoint");
     const std::string saved = in.get_string();
     if (saved != fingerprint)
-      throw InputError(fmt::format("{}: the checkpoint was written for other runs ({}); refusing to resume: run "
-                                   "without --resume to start afresh",
-                                   path.string(), fingerprint_difference(saved, fingerprint)));
+      throw InputError(fmt::format("{}: the checkpoint was written for other runs ({}); {}", path.string(),
+                                   fingerprint_difference(saved, fingerprint), what_now));
     const auto n = in.get<std::uint64_t>();
     if (n > (std::uint64_t(1) << 32)) throw std::runtime_error("corrupt run count");
     Results results;
@@ -284,8 +326,9 @@ Results restore(const std::string& fingerprint, const std::string& payload, cons
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
-    throw InputError(fmt::format("{}: not a usable phase-diagram checkpoint ({}); run without --resume to start afresh",
-                                 path.string(), e.what()));
+    throw InputError(
+        fmt::format("{}: not a usable phase-diagram checkpoint ({}); {}", path.string(), e.what(),
+                    what_now.substr(what_now.find(": ") + 2)));
   }
 }
 
@@ -822,32 +865,59 @@ struct SweepRuns {
   std::int64_t checkpoints_written = 0;
 };
 
-// The runs the checkpoint holds (with --resume), then the rest, on the job layer; every
-// finished run is added to `results` and, at most every kCheckpointSeconds and at the end,
-// to the checkpoint.
-SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& results) {
+// Where this process keeps its finished runs: the scene's checkpoint, or a shard's file.
+fs::path checkpoint_path(const Sweep& sweep, const std::optional<ShardOptions>& shard) {
+  return shard ? sweep.scene.output_dir / shard->name() / kShardFile : sweep.scene.checkpoint;
+}
+
+// The grid's runs, or a shard's share of them (by expected cost: every shard gets long and
+// short runs alike).
+std::vector<Task> sweep_tasks(const Sweep& sweep, const std::optional<ShardOptions>& shard) {
+  std::vector<Task> all;
+  for (const double f : sweep.frequencies)
+    for (const double a : sweep.amplitudes)
+      for (int k = 0; k < sweep.scene.runs; ++k) all.push_back(Task{f, a, std::uint32_t(k)});
+  if (!shard) return all;
+  std::vector<double> costs;
+  for (const auto& t : all) costs.push_back(expected_cost(t, sweep.scene.system.gravity));
+  std::vector<Task> mine;
+  for (const std::size_t i : shard->select(costs)) mine.push_back(all[i]);
+  return mine;
+}
+
+// The runs the checkpoint holds (with --resume), then the rest, longest expected first, on
+// this process's threads or (rank 0 under mpirun) on the other ranks; every finished run is
+// added to `results` and, at most every kCheckpointSeconds and at the end, to the checkpoint.
+SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, const std::optional<ShardOptions>& shard,
+                    MpiWorld* world, Results& results) {
   const SimulateScene& scene = sweep.scene;
   SweepRuns out;
   const std::string fingerprint = run_fingerprint(scene);
+  const fs::path checkpoint = checkpoint_path(sweep, shard);
+  const bool write_checkpoints = scene.write_checkpoints || shard;  // a shard's file is its product
   if (flags.resume) {
-    results =
-        restore(fingerprint, read_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram), scene.checkpoint);
+    results = restore(fingerprint, read_checkpoint_file(checkpoint, CheckpointKind::PhaseDiagram), checkpoint);
   } else {
-    if (scene.write_checkpoints)
-      note_checkpoint_replaced(scene.checkpoint, CheckpointKind::PhaseDiagram, "use --resume to reuse its runs");
+    if (write_checkpoints)
+      note_checkpoint_replaced(checkpoint, CheckpointKind::PhaseDiagram, "use --resume to reuse its runs");
   }
   for (const auto& note : scene.notes) std::cerr << note << "\n";  // every check has passed: a bad input gives one line
   std::vector<Task>& todo = out.todo;
   std::size_t& reused = out.reused;
-  for (const double f : sweep.frequencies)
-    for (const double a : sweep.amplitudes)
-      for (int k = 0; k < scene.runs; ++k) {
-        const Task t{f, a, std::uint32_t(k)};
-        if (results.count(t.key())) ++reused;
-        else todo.push_back(t);
-      }
+  for (const Task& t : sweep_tasks(sweep, shard)) {
+    if (results.count(t.key())) ++reused;
+    else todo.push_back(t);
+  }
+  std::vector<double> costs;
+  for (const auto& t : todo) costs.push_back(expected_cost(t, scene.system.gravity));
+  {
+    std::vector<Task> ordered;
+    for (const std::size_t i : longest_first(costs)) ordered.push_back(todo[i]);
+    todo = std::move(ordered);
+    std::sort(costs.begin(), costs.end(), std::greater<>());
+  }
   if (reused > 0)
-    std::cerr << fmt::format("resumed: {} of {} runs from {}\n", reused, reused + todo.size(), scene.checkpoint.string());
+    std::cerr << fmt::format("resumed: {} of {} runs from {}\n", reused, reused + todo.size(), checkpoint.string());
 
   const auto t0 = Clock::now();
   Progress progress(fmt::format("phase-diagram {}", scene.name), double(todo.size()) * scene.t_end,
@@ -859,43 +929,79 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& result
   Clock::time_point last_write{};
   bool unwritten = false;
   auto write_checkpoint = [&] {  // under the jobs' lock, or after them
-    write_checkpoint_file(scene.checkpoint, CheckpointKind::PhaseDiagram, checkpoint_payload(fingerprint, results));
+    write_checkpoint_file(checkpoint, CheckpointKind::PhaseDiagram, checkpoint_payload(fingerprint, results));
     ++checkpoints_written;
     last_write = Clock::now();
     unwritten = false;
   };
   std::vector<std::optional<RunResult>> finished(todo.size());
-  const RunSetup setup{scene, sweep.verdict, sweep.time_scales, sweep.early_stop_hold};
-  ThreadJobsOptions job_options = sweep.jobs;
-  job_options.interrupt = &stop_signal_flag();  // SIGTERM, SIGINT, SIGHUP: the runs under way are abandoned
-  ThreadJobs jobs(job_options);
+  auto keep = [&](std::size_t i) {
+    results.emplace(finished[i]->key(), *finished[i]);
+    unwritten = true;
+    if (write_checkpoints && Clock::now() - last_write >= std::chrono::duration<double>(kCheckpointSeconds))
+      write_checkpoint();
+  };
   std::exception_ptr failure;
-  try {
-    jobs.run(
-        todo.size(),
-        [&](std::size_t i, const JobContext& context) {
-          finished[i] = run_task(setup, todo[i], [&](double dt) {
-            const JobLock lock(context.shared);
-            done += dt;
+  if (world) {
+    // Rank 0: the runs on ranks 1.., their results here (the only writer).
+    std::vector<std::string> tasks;
+    for (const auto& t : todo) tasks.push_back(task_payload(t));
+    try {
+      world->coordinate(
+          tasks, costs,
+          [&](std::size_t i, const std::string& bytes) {
+            BinaryReader in(bytes);
+            finished[i] = get_result(in);
+            if (!in.done() || finished[i]->key() != todo[i].key())
+              throw RunError(fmt::format("MPI: a corrupt result for f = {}, Γ = {}, run {}",
+                                         format_number(todo[i].frequency), format_number(todo[i].amplitude),
+                                         todo[i].run + 1));
+            keep(i);
+            done += scene.t_end;
             progress.update(done);
-          }, context);
-          return finished[i].has_value();
-        },
-        [&](std::size_t i) {
-          results.emplace(finished[i]->key(), *finished[i]);
-          unwritten = true;
-          if (scene.write_checkpoints && Clock::now() - last_write >= std::chrono::duration<double>(kCheckpointSeconds))
-            write_checkpoint();
-        });
-  } catch (...) {
-    failure = std::current_exception();
+          },
+          &stop_signal_flag());
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    out.threads = std::size_t(world->size() - 1);
+    // The coordinator's cost, for `syncseg bench sweep` and the README's projection.
+    if (!todo.empty())
+      std::cerr << fmt::format("MPI: {} worker ranks; {} messages, {} bytes received ({:.0f} per run), rank 0 busy "
+                               "{:.3g} s ({:.3g} ms per run)\n",
+                               world->size() - 1, world->messages_received(), world->bytes_received(),
+                               double(world->bytes_received()) / double(todo.size()), world->busy_seconds(),
+                               1e3 * world->busy_seconds() / double(todo.size()));
+  } else {
+    const RunSetup setup{scene, sweep.verdict, sweep.time_scales, sweep.early_stop_hold};
+    ThreadJobsOptions job_options = sweep.jobs;
+    job_options.interrupt = &stop_signal_flag();  // SIGTERM, SIGINT, SIGHUP: the runs under way are abandoned
+    ThreadJobs jobs(job_options);
+    try {
+      jobs.run(
+          todo.size(),
+          [&](std::size_t i, const JobContext& context) {
+            finished[i] = run_task(setup, todo[i], [&](double dt) {
+              const JobLock lock(context.shared);
+              done += dt;
+              progress.update(done);
+            }, context);
+            return finished[i].has_value();
+          },
+          keep);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    out.threads = jobs.parallelism();
   }
   progress.finish();
   const std::size_t abandoned = std::size_t(std::count(finished.begin(), finished.end(), std::nullopt));
   const int signal = failure || abandoned == 0 ? 0 : stop_signal();
+  // Runs left undone without a failure: a signal here or (under mpirun) at a worker rank.
+  const bool interrupted = !failure && abandoned > 0;
   // Interrupted: a checkpoint of what is finished, whatever it holds (none of this process's
   // runs, before the first finished), so that --resume picks up from here.
-  if ((unwritten || signal != 0) && scene.write_checkpoints) {
+  if ((unwritten || interrupted) && write_checkpoints) {
     try {
       write_checkpoint();  // the runs finished since the last write (also when one failed)
     } catch (...) {
@@ -903,16 +1009,33 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, Results& result
     }
   }
   if (failure) std::rethrow_exception(failure);
-  if (signal != 0)
+  if (interrupted)
     throw InterruptedError(fmt::format(
-        "interrupted by {}: {}; {} of the {} runs to do finished, {} still to run; {}", signal_name(signal),
-        scene.write_checkpoints ? "checkpoint written to " + scene.checkpoint.string()
-                                : "no checkpoint (run.checkpoints = false)",
+        "interrupted by {}: {}; {} of the {} runs to do finished, {} still to run; {}",
+        signal != 0 ? signal_name(signal) : "a signal to a worker rank",
+        write_checkpoints ? "checkpoint written to " + checkpoint.string() : "no checkpoint (run.checkpoints = false)",
         todo.size() - abandoned, todo.size(), abandoned,
-        scene.write_checkpoints ? "resume with --resume" : "nothing to resume"));
+        write_checkpoints ? "resume with --resume" : "nothing to resume"));
   out.wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  out.threads = jobs.parallelism();
   return out;
+}
+
+// An MPI rank > 0: runs the tasks rank 0 hands out and sends back each result (the bytes of
+// put_result); writes nothing.
+void serve_sweep(const Sweep& sweep, MpiWorld& world) {
+  const RunSetup setup{sweep.scene, sweep.verdict, sweep.time_scales, sweep.early_stop_hold};
+  world.serve(
+      [&](const std::string& bytes, const JobContext& context) -> std::optional<std::string> {
+        const std::optional<RunResult> r = run_task(setup, task_of(bytes), [](double) {}, context);
+        if (!r) return std::nullopt;
+        BinaryWriter w;
+        put_result(w, *r);
+        return w.take();
+      },
+      &stop_signal_flag());
+  if (const int signal = stop_signal(); signal != 0)
+    throw InterruptedError(fmt::format("MPI rank {}: interrupted by {}; rank 0 checkpoints the finished runs",
+                                       world.rank(), signal_name(signal)));
 }
 
 // The CSVs and the figure, staged in `batch` and committed (all or nothing).
@@ -1014,6 +1137,30 @@ void print_sweep_summary(const Sweep& sweep, const std::vector<Point>& points, c
                scene.checkpoint.string(), results.size(), runs.checkpoints_written);
 }
 
+// The predicted regions (about a second): before the runs, so that a bad window search
+// fails before them, not after. A signal here stops at the next window search.
+ps::WindowMap predict(const Sweep& sweep, const std::string& unchanged) {
+  const auto stop_between_searches = [&](double) {
+    if (const int signal = stop_signal(); signal != 0)
+      throw InterruptedError(fmt::format("interrupted by {} while predicting the regions, before any run: {}",
+                                         signal_name(signal), unchanged));
+  };
+  return ps::window_map(sweep.base, sweep.spec, ps::MapAxis::Frequency, sweep.map_axis, sweep.window,
+                        stop_between_searches);
+}
+
+// The points, the outputs and the summary of a sweep whose runs are all in `results`.
+void finish_sweep(const SceneDocument& doc, const Sweep& sweep, const PhaseFlags& flags, const Invocation& invocation,
+                  const Results& results, const SweepRuns& runs, const ps::WindowMap& map, double predict_seconds) {
+  const SimulateScene& scene = sweep.scene;
+  const std::vector<Point> points =
+      make_points(sweep.frequencies, sweep.amplitudes, scene.runs, results, map, scene.system.gravity);
+  OutputBatch batch(scene.output_dir);
+  const auto written = write_sweep_outputs(doc, sweep, points, map, flags, invocation, batch);
+  print_sweep_summary(sweep, points, results, runs, map, predict_seconds);
+  print_written(written, batch);
+}
+
 void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   const std::vector<std::string> species = scene_species(flags.scene);
   const auto schema = phase_diagram_schema(species);
@@ -1021,47 +1168,156 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
     std::cout << format_schema(*schema);
     return;
   }
+  std::optional<ShardOptions> shard;
+  if (!flags.shard.empty()) {
+    shard = ShardOptions::parse(flags.shard);
+    if (launched_ranks() > 1)
+      throw InputError(fmt::format("--shard {}: a shard runs in one process; under mpirun run the whole grid "
+                                   "(without --shard)",
+                                   flags.shard));
+  }
   const SceneDocument doc = load_scene(flags.scene, *schema, flags.keys, flags.observe, kOutputs);
   const Sweep sweep = read_sweep(doc, flags);
   const SimulateScene& scene = sweep.scene;
   // SIGTERM, SIGINT, SIGHUP: a checkpoint, then exit 75. (In force before the lock file is
   // made, so that a run seen to hold the folder is one a signal stops at a checkpoint.)
   const StopSignals stop_signals;
+  MpiWorld* const world = shard ? nullptr : MpiWorld::get();
+  if (world && !world->coordinator()) {
+    serve_sweep(sweep, *world);  // no file of its own: rank 0 writes
+    return;
+  }
+  if (shard) {
+    // Only the shard's own folder: the shards of one sweep run at once beside each other.
+    const fs::path folder = checkpoint_path(sweep, shard).parent_path();
+    const std::vector<FolderLock> locks = lock_folders({{folder, "output.dir", "--out"}});
+    Results results;
+    const SweepRuns runs = run_sweep(sweep, flags, shard, nullptr, results);
+    fmt::print("{}: shard {}/{}: {} runs simulated in {}, {} from its file, in {} (no points or figure: join the "
+               "shards with `syncseg phase-diagram merge {} <shard folders or files>`)\n",
+               scene.name, shard->index, shard->count, runs.todo.size(), format_duration(runs.wall), runs.reused,
+               checkpoint_path(sweep, shard).string(), flags.scene);
+    return;
+  }
   // Before anything is written: one run per folder (its outputs and its checkpoint's).
   const std::vector<FolderLock> locks = lock_folders({{scene.output_dir, "output.dir", "--out"},
                                                       {scene.checkpoint.parent_path(), "run.checkpoint", ""}});
 
-  // First (about a second): a bad window search fails before the runs, not after them.
   const auto tp = Clock::now();
-  // A signal here (a large shading grid can take minutes) stops at the next window search:
-  // no run has started, so the checkpoint is as it was.
-  const auto stop_between_searches = [&](double) {
-    if (const int signal = stop_signal(); signal != 0)
-      throw InterruptedError(fmt::format("interrupted by {} while predicting the regions, before any run: {}",
-                                         signal_name(signal),
-                                         flags.resume ? "the checkpoint is unchanged; resume with --resume"
-                                                      : "nothing was run or written"));
-  };
-  const ps::WindowMap map = ps::window_map(sweep.base, sweep.spec, ps::MapAxis::Frequency, sweep.map_axis,
-                                           sweep.window, stop_between_searches);
+  // No run has started during the prediction, so the checkpoint is as it was.
+  const ps::WindowMap map =
+      predict(sweep, flags.resume ? "the checkpoint is unchanged; resume with --resume" : "nothing was run or written");
   const double predict_seconds = std::chrono::duration<double>(Clock::now() - tp).count();
 
   Results results;  // every finished run, this grid's and (from the checkpoint) others'
-  const SweepRuns runs = run_sweep(sweep, flags, results);
-  const std::vector<Point> points =
-      make_points(sweep.frequencies, sweep.amplitudes, scene.runs, results, map, scene.system.gravity);
-  OutputBatch batch(scene.output_dir);
-  const auto written = write_sweep_outputs(doc, sweep, points, map, flags, invocation, batch);
+  const SweepRuns runs = run_sweep(sweep, flags, std::nullopt, world, results);
   std::error_code ec;
   // Removed only when asked (run.keep_checkpoint = false) and only if it is this sweep's
-  // (with run.checkpoints = false a checkpoint found there is someone else's).
+  // (with run.checkpoints = false a checkpoint found there is someone else's); after the
+  // outputs are written (finish_sweep throws before that on a failure).
+  finish_sweep(doc, sweep, flags, invocation, results, runs, map, predict_seconds);
   if (!scene.keep_checkpoint && scene.write_checkpoints) fs::remove(scene.checkpoint, ec);
   remove_checkpoint_temporaries(scene.checkpoint);
-
-  print_sweep_summary(sweep, points, results, runs, map, predict_seconds);
-  print_written(written, batch);
 }
 
+// The shard files named on the command line: a file as it is; a folder, its shard.bin and
+// every shard-*/shard.bin in it.
+std::vector<fs::path> shard_files(const std::vector<std::string>& inputs) {
+  std::vector<fs::path> files;
+  for (const auto& input : inputs) {
+    const fs::path p(input);
+    std::error_code ec;
+    if (!fs::is_directory(p, ec)) {
+      if (!fs::exists(p, ec)) throw InputError(fmt::format("merge: {}: no such file or folder", input));
+      files.push_back(p);
+      continue;
+    }
+    std::vector<fs::path> found;
+    if (fs::exists(p / kShardFile, ec)) found.push_back(p / kShardFile);
+    for (const auto& e : fs::directory_iterator(p, ec))
+      if (e.is_directory() && e.path().filename().string().rfind("shard-", 0) == 0 && fs::exists(e.path() / kShardFile))
+        found.push_back(e.path() / kShardFile);
+    if (found.empty())
+      throw InputError(fmt::format("merge: {}: a folder without shard files ({} or shard-k-of-n/{})", input, kShardFile,
+                                   kShardFile));
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  return files;
+}
+
+std::string run_name(const std::tuple<double, double, std::uint32_t>& key) {
+  return fmt::format("(f = {}, Γ = {}, run {})", format_number(std::get<0>(key)), format_number(std::get<1>(key)),
+                     std::get<2>(key) + 1);
+}
+
+// `phase-diagram merge`: the shards' runs joined, then the outputs of a one-process sweep.
+void run_merge(const PhaseFlags& flags, const Invocation& invocation) {
+  const auto schema = phase_diagram_schema(scene_species(flags.scene));
+  const SceneDocument doc = load_scene(flags.scene, *schema, flags.keys, flags.observe, kOutputs);
+  const Sweep sweep = read_sweep(doc, flags);
+  const SimulateScene& scene = sweep.scene;
+  const std::string fingerprint = run_fingerprint(scene);
+  Results results;
+  std::map<std::tuple<double, double, std::uint32_t>, fs::path> source;
+  const std::vector<fs::path> files = shard_files(flags.shards);
+  for (const auto& file : files) {
+    // restore refuses a shard of another scene, naming the file and the first difference.
+    for (auto& [key, r] : restore(fingerprint, read_checkpoint_file(file, CheckpointKind::PhaseDiagram), file,
+                                  "refusing the shard: merge only the shards of this scene, with the key flags they ran "
+                                  "with")) {
+      if (const auto at = source.find(key); at != source.end())
+        throw InputError(fmt::format("merge: the run {} is in both {} and {}: merge each shard once", run_name(key),
+                                     at->second.string(), file.string()));
+      source.emplace(key, file);
+      results.emplace(key, std::move(r));
+    }
+  }
+  std::vector<std::string> missing;
+  std::size_t grid_runs = 0;
+  for (const Task& t : sweep_tasks(sweep, std::nullopt)) {
+    ++grid_runs;
+    if (!results.count(t.key())) missing.push_back(run_name(t.key()));
+  }
+  constexpr std::size_t kNamedMissing = 5;  // enough to tell which shard is missing
+  if (!missing.empty())
+    throw InputError(fmt::format("merge: {} of the grid's {} runs are in none of the {} shard files: {}{}; run (or "
+                                 "--resume) the shards that hold them, then merge again",
+                                 missing.size(), grid_runs, files.size(),
+                                 join(std::vector<std::string>(missing.begin(),
+                                                               missing.begin() + std::ptrdiff_t(std::min(
+                                                                                     missing.size(), kNamedMissing))),
+                                      ", "),
+                                 missing.size() > kNamedMissing ? ", ..." : ""));
+  const StopSignals stop_signals;
+  const std::vector<FolderLock> locks = lock_folders({{scene.output_dir, "output.dir", "--out"}});
+  const auto tp = Clock::now();
+  const ps::WindowMap map = predict(sweep, "nothing was written");
+  const double predict_seconds = std::chrono::duration<double>(Clock::now() - tp).count();
+  SweepRuns runs;
+  runs.reused = grid_runs;
+  std::cerr << fmt::format("merge: {} runs from {} shard files\n", grid_runs, files.size());
+  finish_sweep(doc, sweep, flags, invocation, results, runs, map, predict_seconds);
+}
+
+}  // namespace
+
+namespace {
+// The flags that set scene keys, shared by phase-diagram and its merge (which must name the
+// same runs to accept the shards).
+void add_key_flags(CLI::App& sub, PhaseFlags& flags) {
+  SceneFlags& keys = flags.keys;
+  keys.value<std::vector<double>>(sub, "--frequencies", "grid.frequencies", "(comma-separated)");
+  keys.value<std::vector<double>>(sub, "--amplitudes", "grid.amplitudes", "(comma-separated)");
+  keys.value<double>(sub, "--t-end", "run.t_end", "simulated time of each run");
+  keys.value<std::int64_t>(sub, "--runs", "run.runs", "independent seeds per point");
+  keys.value<std::int64_t>(sub, "--seed", "system.seed", "seed of the first run of every point");
+  keys.value<std::int64_t>(sub, "--beads", "system.beads", "total beads (shared by fraction)");
+  sub.add_option("--observe", flags.observe, "add outputs: figure")->delimiter(',');
+  sub.add_flag("--no-figures", flags.no_figures, "skip the PNG (and the need for gnuplot)");
+  keys.value<std::string>(sub, "--out", "output.dir", "output directory (default out/<scene name>)");
+  sub.add_flag("-q,--quiet", flags.quiet, "no progress line on stderr");
+}
 }  // namespace
 
 void register_phase_diagram(CLI::App& app, const Invocation& invocation) {
@@ -1070,25 +1326,33 @@ void register_phase_diagram(CLI::App& app, const Invocation& invocation) {
       "phase-diagram",
       "The paper's Fig. 7 by simulation: the many-bead bilayer at every (f, Gamma) of a grid, each run's "
       "segregated/mixed verdict against random relabellings, set against the predicted PS regions (unique period-1 "
-      "level). Runs in parallel (--jobs); checkpointed as runs finish (--resume reuses finished runs).");
+      "level). Runs in parallel (--jobs, or MPI ranks under mpirun, or --shard k/n then `merge`); checkpointed as "
+      "runs finish (--resume reuses finished runs).");
   sub->add_option("scene", flags->scene, "scene file (TOML), e.g. data/scenes/fig7.toml; see --scene-keys");
   sub->add_flag("--resume", flags->resume, "reuse the finished runs in the scene's checkpoint (run.checkpoint)");
-  SceneFlags& keys = flags->keys;
-  keys.flag(*sub, "--keep-checkpoint", "run.keep_checkpoint",
-            "= true (the default): keep the checkpoint (every finished run) after the sweep");
+  flags->keys.flag(*sub, "--keep-checkpoint", "run.keep_checkpoint",
+                   "= true (the default): keep the checkpoint (every finished run) after the sweep");
   sub->add_option("--jobs", flags->jobs, "threads running points at once (0: one per core; the results are the same)");
-  keys.value<std::vector<double>>(*sub, "--frequencies", "grid.frequencies", "(comma-separated)");
-  keys.value<std::vector<double>>(*sub, "--amplitudes", "grid.amplitudes", "(comma-separated)");
-  keys.value<double>(*sub, "--t-end", "run.t_end", "simulated time of each run");
-  keys.value<std::int64_t>(*sub, "--runs", "run.runs", "independent seeds per point");
-  keys.value<std::int64_t>(*sub, "--seed", "system.seed", "seed of the first run of every point");
-  keys.value<std::int64_t>(*sub, "--beads", "system.beads", "total beads (shared by fraction)");
-  sub->add_option("--observe", flags->observe, "add outputs: figure")->delimiter(',');
-  sub->add_flag("--no-figures", flags->no_figures, "skip the PNG (and the need for gnuplot)");
-  keys.value<std::string>(*sub, "--out", "output.dir", "output directory (default out/<scene name>)");
-  sub->add_flag("-q,--quiet", flags->quiet, "no progress line on stderr");
+  sub->add_option("--shard", flags->shard,
+                  "k/n: run only share k of n of the grid's runs into <output.dir>/shard-k-of-n/shard.bin (no "
+                  "outputs; join the shards with `phase-diagram merge`)");
+  add_key_flags(*sub, *flags);
   sub->add_flag("--scene-keys", flags->scene_keys, "print every scene key with its type, default and range, and exit");
-  sub->callback([flags, &invocation] { run_phase_diagram(*flags, invocation); });
+
+  auto merge_flags = std::make_shared<PhaseFlags>();
+  CLI::App* merge = sub->add_subcommand(
+      "merge",
+      "Join the shards of a sweep (`phase-diagram --shard k/n`) into the outputs of a one-process sweep; refuses a "
+      "shard of other runs, a run in two shards, and a grid with runs in none");
+  merge->add_option("scene", merge_flags->scene, "the scene file the shards ran (with the same key flags)")->required();
+  merge->add_option("shards", merge_flags->shards, "shard files, or folders holding shard-k-of-n/shard.bin")
+      ->required();
+  add_key_flags(*merge, *merge_flags);
+  merge->callback([merge_flags, &invocation] { run_merge(*merge_flags, invocation); });
+  sub->callback([flags, merge, &invocation] {
+    if (merge->parsed()) return;  // the merge's own callback did the work
+    run_phase_diagram(*flags, invocation);
+  });
 }
 
 }  // namespace syncseg::tools

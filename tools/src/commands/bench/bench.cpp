@@ -10,6 +10,7 @@ void register_bench(CLI::App& app, const Invocation& invocation) {
   register_bench_core(*bench, invocation);
   register_bench_ps(*bench, invocation);
   register_bench_edmd(*bench, invocation);
+  register_bench_sweep(*bench, invocation);
 }
 
 }  // namespace syncseg::tools

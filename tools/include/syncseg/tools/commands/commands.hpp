@@ -41,5 +41,7 @@ void register_bench_core(CLI::App& bench, const Invocation& invocation);
 void register_bench_ps(CLI::App& bench, const Invocation& invocation);
 /// `syncseg bench edmd`: events/s and collisions/s of the event-driven simulator against N.
 void register_bench_edmd(CLI::App& bench, const Invocation& invocation);
+/// `syncseg bench sweep`: a phase-diagram sweep's cost on threads and MPI ranks, projected to 1000 ranks.
+void register_bench_sweep(CLI::App& bench, const Invocation& invocation);
 
 }  // namespace syncseg::tools
