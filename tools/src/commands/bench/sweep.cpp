@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -54,6 +55,7 @@ constexpr const char* kMpirunEnv = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_R
 
 struct Ran {
   double seconds = 0.0;
+  double cpu_seconds = 0.0;  ///< user + system of the process (a loaded machine stretches `seconds`)
   std::string out, err;
 };
 
@@ -74,9 +76,11 @@ class Bench {
     const std::string command = fmt::format("cd '{}' && {} '{}' {} > run.out 2> run.err", dir_.string(), prefix, self_,
                                             args);
     const auto t0 = Clock::now();
+    const double cpu0 = children_cpu();
     const int status = std::system(command.c_str());
     Ran r;
     r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    r.cpu_seconds = children_cpu() - cpu0;
     r.out = read(dir_ / "run.out");
     r.err = read(dir_ / "run.err");
     if (status != 0) throw RunError(fmt::format("bench sweep: `syncseg {}` failed: {}", args, r.err));
@@ -84,6 +88,12 @@ class Bench {
   }
 
  private:
+  static double children_cpu() {
+    rusage u{};
+    ::getrusage(RUSAGE_CHILDREN, &u);
+    const auto seconds = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+    return seconds(u.ru_utime) + seconds(u.ru_stime);
+  }
   static std::string read(const fs::path& p) {
     std::ifstream in(p);
     std::ostringstream s;
@@ -119,22 +129,34 @@ void run_bench_sweep(const BenchSweepFlags& flags) {
   if (!fs::exists(paper)) throw InputError(fmt::format("--paper-scene: {}: no such file", flags.paper_scene));
   Bench bench;
   std::ofstream(bench.dir() / "small.toml") << kSmallScene;
+  // The paper's scene without its verdict history (sampled every 5 time units, longer than
+  // the short runs here; an observer's sampling, not the dynamics).
+  {
+    std::ifstream in(paper);
+    std::ofstream out(bench.dir() / "paper.toml");
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("history_interval", 0) != 0) out << line << "\n";
+  }
 
   // 1. The paper's size, one run on one thread per frequency; the scene's own t_end.
   constexpr double kPaperTEnd = 100.0;  // data/scenes/fig7_paper.toml's run.t_end
-  fmt::print("sweep cost at the paper's size ({}, one run on 1 thread to t = {}, extrapolated to t = {} by time):\n",
+  fmt::print("sweep cost at the paper's size ({} without its verdict history, one run on 1 thread to t = {}, "
+             "extrapolated to t = {} by time):\n",
              flags.paper_scene, format_number(flags.paper_t), format_number(kPaperTEnd));
   double paper_run_seconds = 0.0;
   for (const double f : {50.0, 200.0}) {
-    const Ran r = bench.run(fmt::format("phase-diagram '{}' --frequencies {} --amplitudes 0.1 --runs 1 --t-end {} "
+    const Ran r = bench.run(fmt::format("phase-diagram paper.toml --frequencies {} --amplitudes 0.1 --runs 1 --t-end {} "
                                         "--jobs 1 -q --no-figures --out paper",
-                                        paper.string(), format_number(f), format_number(flags.paper_t)));
+                                        format_number(f), format_number(flags.paper_t)));
     const double run_seconds = number_after(r.out, R"(\(([0-9.eE+-]+) s of run time each)", "run time");
-    const double at_t_end = run_seconds * kPaperTEnd / flags.paper_t;
+    // Per core: the process's CPU time (the prediction's included: an upper bound), not
+    // the wall time a loaded machine stretches.
+    const double at_t_end = r.cpu_seconds * kPaperTEnd / flags.paper_t;
     paper_run_seconds = std::max(paper_run_seconds, at_t_end);
-    fmt::print("  f = {:>3}, Γ = 0.1: {:.3g} s to t = {} -> {:.3g} s to t = {}: {:.3g} runs per hour per core\n",
-               format_number(f), run_seconds, format_number(flags.paper_t), at_t_end, format_number(kPaperTEnd),
-               3600.0 / at_t_end);
+    fmt::print("  f = {:>3}, Γ = 0.1: run {:.3g} s wall, process {:.3g} s CPU to t = {} -> {:.3g} CPU s to t = {}: "
+               "{:.3g} runs per hour per core\n",
+               format_number(f), run_seconds, r.cpu_seconds, format_number(flags.paper_t), at_t_end,
+               format_number(kPaperTEnd), 3600.0 / at_t_end);
   }
 
   // 2. Threads: the small sweep on 1 and 2.
