@@ -1,8 +1,9 @@
 #pragma once
 // Running many independent jobs (the runs of a sweep) and collecting what they give back.
 // A sweep (phase-diagram) describes its jobs and merges their results; a JobRunner decides
-// where they run: ThreadJobs on the threads of this process; the MPI ranks and shards of a
-// cluster are further runners behind the same interface.
+// where they run: ThreadJobs on the threads of this process. The MPI ranks and shards of a
+// cluster are in jobs/distributed.hpp: there a job runs in another process, so it goes out
+// and comes back as bytes.
 //
 // The contract every runner keeps:
 // - job(i, stop) runs each index in [0, count) at most once, on any thread; it must be
