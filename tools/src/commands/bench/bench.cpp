@@ -11,6 +11,7 @@ void register_bench(CLI::App& app, const Invocation& invocation) {
   register_bench_ps(*bench, invocation);
   register_bench_edmd(*bench, invocation);
   register_bench_python(*bench, invocation);
+  register_bench_sweep(*bench, invocation);
 }
 
 }  // namespace syncseg::tools

@@ -46,13 +46,12 @@ void register_bench_ps(CLI::App& bench, const Invocation& invocation);
 void register_bench_edmd(CLI::App& bench, const Invocation& invocation);
 /// `syncseg bench python`: the Python module's call overhead against the C++ calls it wraps.
 void register_bench_python(CLI::App& bench, const Invocation& invocation);
-
-/// `syncseg report <what>`: the group of reports (commands/report/).
-void register_report(CLI::App& app, const Invocation& invocation);
-/// `syncseg report accuracy`: work-precision diagrams, error against run time, per section.
-void register_report_accuracy(CLI::App& report, const Invocation& invocation);
+/// `syncseg bench sweep`: a phase-diagram sweep's cost on threads and MPI ranks, projected to 1000 ranks.
+void register_bench_sweep(CLI::App& bench, const Invocation& invocation);
 
 /// `syncseg report <what>`: reports on the toolkit itself (commands/report/).
 void register_report(CLI::App& app, const Invocation& invocation);
+/// `syncseg report accuracy`: work-precision diagrams, error against run time, per section.
+void register_report_accuracy(CLI::App& report, const Invocation& invocation);
 
 }  // namespace syncseg::tools
