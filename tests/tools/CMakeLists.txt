@@ -38,6 +38,10 @@ add_dependencies(tools_ps_cli_test syncseg)
 syncseg_add_test(tools_simulate_test SOURCES tools_simulate_test.cpp LIBS syncseg_tools SKIP_RETURN_CODE 77)  # 77: gnuplot missing (cli_workspace.hpp)
 target_include_directories(tools_simulate_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_simulate_test syncseg)
+# The predicted regions' shading polygons on chosen windows.
+syncseg_add_test(tools_regions_test SOURCES tools_regions_test.cpp LIBS syncseg_tools)
+# phase-diagram's prediction side on chosen windows, ratios and histories.
+syncseg_add_test(tools_phase_diagram_prediction_test SOURCES tools_phase_diagram_prediction_test.cpp LIBS syncseg_tools)
 # `syncseg phase-diagram` end to end (bad scenes, predicted regions, threads, --resume).
 syncseg_add_test(tools_phase_diagram_test SOURCES tools_phase_diagram_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -2,7 +2,9 @@
 // the predicted region of each point against the paper's windows (known answers from
 // `syncseg window data/scenes/paper.toml`); the same results on one thread and on two;
 // a resumed sweep reusing the finished runs of a smaller grid gives what a fresh sweep
-// gives, and so does one killed with SIGKILL mid-sweep and resumed; and (long) the two cases of Fig. 6 told apart as the prediction says.
+// gives, and so does one killed with SIGKILL mid-sweep and resumed; the gray band by the
+// paper's rule; an early-stopped run ends where the replay of the full run's history says;
+// and (long) the two cases of Fig. 6 told apart as the prediction says.
 
 #include <catch2/catch.hpp>
 
@@ -21,6 +23,7 @@
 
 #include "cli_workspace.hpp"
 #include "syncseg/tools/cli/text.hpp"
+#include "syncseg/tools/commands/phase_diagram/prediction.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -143,6 +146,16 @@ TEST_CASE("phase-diagram: outputs, the predicted regions of the paper's windows,
   for (const auto& [key, t] : column(runs, "verdict_time")) CHECK(t == "0.3");  // the verdict is the end's
   CHECK_THAT(one.out, Contains("A and B in PS"));
   CHECK_THAT(one.out, Contains("only A in PS"));
+  // Γ = 0.2 is the gray band (B past its window's top, A in PS): segregated by the paper's
+  // rule, open by the strict one; the distance to the nearest end is B's top or A's.
+  const auto paper = column(points, "paper_unique"), strict = column(points, "strict_unique");
+  CHECK(paper.at("50,0.2") == "segregated");
+  CHECK(strict.at("50,0.2") == "open");
+  CHECK(paper.at("50,0.25") == "mixed");
+  CHECK(paper.at("50,0.1") == "segregated");
+  const double distance = std::stod(column(points, "boundary_distance_unique").at("50,0.2"));
+  constexpr double kPinnedDigits = 1e-7;  // the pins' printed digits
+  CHECK(distance == Approx(std::min(0.2 - kPinnedUniqueB[1], kPinnedUniqueA[1] - 0.2)).margin(kPinnedDigits));
   CHECK_THAT(one.out, Contains("agreement:"));
 
   const auto two = ws.run(std::string("phase-diagram tiny.toml -q --no-figures --jobs 2 --out results2 ") + kPoints);
@@ -290,7 +303,7 @@ TEST_CASE("phase-diagram: a sweep killed with SIGKILL and resumed ends as the un
   for (const auto& e : fs::directory_iterator(ws.dir() / "results")) CHECK_FALSE(syncseg_test::is_leftover_temporary(e.path()));
 }
 
-TEST_CASE("phase-diagram: the two cases of Fig. 6 are told apart as the prediction says (f = 50, Γ = 0.1 and 0.25)",
+TEST_CASE("phase-diagram: the two cases of Fig. 6 are told apart as the prediction says (f = 50, Γ = 0.1 and 0.25), and the gray band at Γ = 0.2 mixes",
           "[tools][cli][long]") {
   Workspace ws("phase_fig6");
   // 784 beads in 30 x 30 (the paper's area fraction) to t = 20, as tests/edmd/statistical_test.
@@ -307,7 +320,7 @@ dir = "results"
   // Three seeds a point (one can flip with a compiler's rounding): every run's verdict, and
   // the mean ratio clear of the threshold 2 by 3 standard errors (as statistical_test).
   const auto r =
-      ws.run("phase-diagram fig6.toml -q --no-figures --jobs 2 --frequencies 50 --amplitudes 0.1,0.25 --runs 3");
+      ws.run("phase-diagram fig6.toml -q --no-figures --jobs 2 --frequencies 50 --amplitudes 0.1,0.2,0.25 --runs 3");
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   const std::string points = read_all(ws.dir() / "results/phase_diagram.csv");
@@ -325,4 +338,58 @@ dir = "results"
   CHECK(agrees.at("50,0.1") == "yes");
   CHECK(agrees.at("50,0.25") == "yes");
   CHECK_THAT(r.out, Contains("agreement: 2 of 2 points"));
+  // The gray band (only A in PS, B past its top): the paper's rule says segregated, but at
+  // this size and t_end no seed segregates (measured 2026-12-18: S/S_relabelled 1.04, 1.37 and 1.10 for
+  // seeds 1-3, against 2): the paper's claim fails here, and a change that made the layer
+  // segregate would be a change of the simulator's physics worth a look.
+  CHECK(column(points, "paper_unique").at("50,0.2") == "segregated");
+  CHECK(segregated_runs.at("50,0.2") == "0");
+  CHECK(verdict.at("50,0.2") != "segregated");
+}
+
+TEST_CASE("phase-diagram: an early-stopped run ends where the replay of the full run's history says, with its verdict",
+          "[tools][cli]") {
+  Workspace ws("phase_early_stop");
+  // Ten verdict samples a run; the early stop after the verdict held two intervals.
+  std::string scene = kTinyScene;
+  const auto insert_after = [&](const std::string& line, const std::string& added) {
+    REQUIRE(scene.find(line) != std::string::npos);
+    scene.insert(scene.find(line) + line.size(), added);
+  };
+  insert_after("[verdict]\n", "history_interval = 0.03\n");
+  ws.write("full.toml", scene);
+  insert_after("t_end = 0.3\n", "early_stop_hold = 0.06\n");
+  ws.write("early.toml", scene);
+  const auto full = ws.run(std::string("phase-diagram full.toml -q --no-figures --out full ") + kPoints);
+  INFO(full.err);
+  REQUIRE(full.status == 0);
+  const auto early = ws.run(std::string("phase-diagram early.toml -q --no-figures --out early ") + kPoints);
+  INFO(early.err);
+  REQUIRE(early.status == 0);
+  // The full runs' histories, by point (one run each).
+  std::map<std::string, std::pair<std::vector<double>, std::vector<std::uint8_t>>> history;
+  const auto rows = data_rows(read_all(ws.dir() / "full/phase_diagram_history.csv"));
+  REQUIRE(rows.size() > 1);
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    const auto f = syncseg::tools::split(rows[k], ',');
+    auto& h = history[f[0] + "," + f[1]];
+    h.first.push_back(std::stod(f[4]));
+    h.second.push_back(std::uint8_t(std::stoi(f[6])));
+  }
+  const std::string runs = read_all(ws.dir() / "early/phase_diagram_runs.csv");
+  const auto stopped = column(runs, "stopped_early"), t_end = column(runs, "t_end"), seg = column(runs, "segregated");
+  int stopped_runs = 0;
+  for (const auto& [key, flag] : stopped) {
+    INFO(key);
+    const auto& [time, verdicts] = history.at(key);
+    const auto at = syncseg::tools::early_stop_sample(time, verdicts, 0.06, 0.3);
+    REQUIRE(at.has_value() == (flag == "1"));
+    if (!at) continue;
+    ++stopped_runs;
+    constexpr double kPrinted = 1e-12;  // the CSV's shortest round-trip digits of a sample time
+    CHECK(std::stod(t_end.at(key)) == Approx(time[*at]).margin(kPrinted));
+    CHECK(seg.at(key) == std::to_string(verdicts[*at]));
+  }
+  CHECK(stopped_runs > 0);  // the hold is 2 of 10 samples: a run that never stops would test nothing
+  CHECK_THAT(full.out, Contains("early stop replayed on the histories of 3 full-length runs"));
 }

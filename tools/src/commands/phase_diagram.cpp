@@ -1,12 +1,15 @@
 // `syncseg phase-diagram <scene> [--resume] [--jobs N]`: the paper's Fig. 7 by simulation.
 // The many-bead bilayer (edmd::Simulation) is run at every point (f, Γ) of a grid, `runs`
 // seeds each, and each run's segregated/mixed verdict (edmd::SegregationObserver against
-// random relabellings) is taken at its end. The verdicts are set against the predicted
-// regions (ps::window_map, unique period-1 level): where every species is in PS the
-// prediction is "segregated", where none is "mixed", and where only some are it is open
-// (the paper: beads A can drive B out of its bifurcation). Outputs: phase_diagram.csv (a
-// row per point), phase_diagram_runs.csv (a row per run) and, with [observe.figure], the
-// verdicts drawn over the predicted regions (stars segregated, triangles mixed).
+// random relabellings) is taken at its end. A point's verdict over its seeds is segregated,
+// mixed or undecided (prediction.hpp's point_verdict). The verdicts are set against the
+// predicted regions (ps::window_map) at three levels (stable, unique period-1, closed
+// forms) by two rules (prediction.hpp): the strict rule (every species in PS: segregated,
+// none: mixed, some: open) and the paper's (also segregated in the gray band, where some
+// species are past their window's top and the others in PS). Outputs: phase_diagram.csv (a
+// row per point), phase_diagram_runs.csv (a row per run), phase_diagram_history.csv (with
+// verdict.history_interval) and, with [observe.figure], the verdicts drawn over the
+// predicted regions (stars segregated, triangles mixed, circles undecided).
 //
 // The runs are independent: `--jobs` runs them on several threads, and the results do
 // not depend on it (run k of every point uses seed system.seed + k). As runs finish the
@@ -16,6 +19,7 @@
 // SIGHUP abandon the runs under way, checkpoint the finished ones and exit 75.
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -42,6 +46,7 @@
 #include "syncseg/tools/cli/signals.hpp"
 #include "syncseg/tools/cli/text.hpp"
 #include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/commands/phase_diagram/prediction.hpp"
 #include "syncseg/tools/figures/regions.hpp"
 #include "syncseg/tools/io/csv.hpp"
 #include "syncseg/tools/io/gnuplot.hpp"
@@ -108,10 +113,10 @@ std::shared_ptr<const TableSpec> phase_diagram_schema(const std::vector<std::str
   window.help = "the predicted regions' window search (ps::WindowOptions), per species at each frequency";
   TableSpec figure = table_spec("figure",
                                 "a PNG like the paper's Fig. 7: the verdicts (stars segregated, triangles mixed, "
-                                "circles split between runs) over the predicted PS regions in the Gamma-f plane",
+                                "circles undecided) over the predicted PS regions in the Gamma-f plane",
                                 figure_keys(1100, 800), true);
   figure.keys.push_back(integer_key("gamma_grid", 240, Range::between(10, 10000), "",
-                                    "Gamma cells per frequency for the shading (ps::classify at each centre)"));
+                                    "unused since the shading became polygons between the window ends (accepted for older scenes)"));
   figure.keys.push_back(number_key("gamma_max", 0.0, Range::at_least(0), "bead diameters",
                                    "top of the Gamma axis; 0 for 1.15 x the largest amplitude simulated"));
   figure.keys.push_back(integer_key("frequencies", 30, Range::between(2, 10000), "",
@@ -417,16 +422,6 @@ std::optional<RunResult> run_task(const RunSetup& setup, const Task& task, const
 
 // ---- points: runs pooled, against the prediction -----------------------------------------
 
-enum class Expected { Segregated, Mixed, Open };
-
-Expected expected_of(ps::Region r) {
-  switch (r) {
-    case ps::Region::AllPS: return Expected::Segregated;
-    case ps::Region::None: return Expected::Mixed;
-    default: return Expected::Open;
-  }
-}
-
 // The region in words and as a CSV code, with the species' names.
 std::string region_text(ps::Region r, const std::vector<std::string>& species) {
   const bool two = species.size() == 2;
@@ -449,65 +444,131 @@ std::string region_code(ps::Region r, const std::vector<std::string>& species) {
   return "?";
 }
 
+// A point's prediction at one level.
+struct LevelPrediction {
+  ps::Region region = ps::Region::None;
+  Expected paper = Expected::Mixed, strict = Expected::Open;
+  double boundary_distance = core::kInf;  ///< in Γ, to the nearest window end of any species
+};
+
+// A species' two time scales at a point: τ1 from the multipliers and as measured, τ2 as
+// measured and Enskog's (means over the runs; NaN without [time_scales]).
+struct SpeciesTimes {
+  double tau1_orbit = kNaN, tau1_measured = kNaN, tau2_measured = kNaN, tau2_enskog = kNaN;
+};
+
+// Points closer than this in Γ to a predicted boundary (of that level) are counted apart in
+// the agreement table: the map's own boundary error is ~1e-6, so nearness here is about the
+// simulation (finite layers, noise, a window end seen through collisions), a tenth of the
+// paper's window widths (~0.1 in Γ).
+constexpr double kNearBoundary = 0.01;
+
 struct Point {
   double frequency = 0.0, amplitude = 0.0, accel_over_g = 0.0;
   std::vector<const RunResult*> runs;
   int segregated_runs = 0;
   double ratio_mean = 0.0, ratio_error = kNaN, p_min = 1.0, p_max = 0.0;
-  ps::Region region = ps::Region::None;
-  std::string verdict() const {
-    if (segregated_runs == int(runs.size())) return "segregated";
-    if (segregated_runs == 0) return "mixed";
-    return "split";
-  }
-  Expected expected() const { return expected_of(region); }
-  /// "yes", "no", or "" where the prediction leaves it open.
-  std::string agrees() const {
-    const std::string v = verdict();
-    switch (expected()) {
-      case Expected::Segregated: return v == "segregated" ? "yes" : "no";
-      case Expected::Mixed: return v == "mixed" ? "yes" : "no";
-      case Expected::Open: return "";
-    }
-    return "";
-  }
+  SeedInterval ratio;                       ///< S/S_relabelled over the runs, 95% Student t
+  PointVerdict decided = PointVerdict::Undecided;
+  double held_since = kNaN;                 ///< the latest of the runs' history_held_since
+  std::array<LevelPrediction, 3> levels;    ///< by kPredictionLevels
+  std::vector<SpeciesTimes> times;          ///< per species
+  ps::Region region = ps::Region::None;     ///< unique period-1 level
+  const LevelPrediction& at(PredictionLevel l) const { return levels[std::size_t(l)]; }
+  std::string verdict() const { return verdict_text(decided); }
+  Expected expected() const { return at(PredictionLevel::UniquePeriod1).strict; }
+  /// The strict rule at the unique period-1 level: "yes", "no", or "" where open or undecided.
+  std::string agrees() const { return agreement(expected(), decided); }
 };
 
-const char* expected_text(Expected e) {
-  switch (e) {
-    case Expected::Segregated: return "segregated";
-    case Expected::Mixed: return "mixed";
-    case Expected::Open: return "open";
+// The Enskog mean free time of each species in a run, from its measured temperatures.
+std::vector<double> enskog_free_times(const RunResult& r, const edmd::SystemParams& system) {
+  std::vector<double> density, temperature, out;
+  for (std::size_t s = 0; s < r.time_scales.size(); ++s) {
+    density.push_back(double(r.time_scales[s].beads) / (system.box * system.box));
+    temperature.push_back(r.time_scales[s].temperature);
   }
-  return "?";
+  for (std::size_t s = 0; s < r.time_scales.size(); ++s)
+    out.push_back(edmd::enskog_mean_free_time(s, density, temperature, r.area_fraction));
+  return out;
 }
 
+// What make_points needs of the sweep besides the runs.
+struct PointInputs {
+  const ps::WindowMap& map;
+  const ps::OrbitParams& base;               ///< the prediction's physics
+  const std::vector<ps::SpeciesSpec>& spec;  ///< per species
+  const edmd::SystemParams& system;
+  double threshold = 2.0;                    ///< verdict.threshold
+};
+
 std::vector<Point> make_points(const std::vector<double>& frequencies, const std::vector<double>& amplitudes,
-                               int runs, const Results& results,
-                               const ps::WindowMap& map, double gravity) {
+                               int runs, const Results& results, const PointInputs& in) {
   std::vector<Point> points;
+  const std::size_t species = in.spec.size();
   for (const double f : frequencies) {
-    const auto mp = std::find_if(map.points.begin(), map.points.end(), [&](const auto& m) { return m.axis_value == f; });
+    const auto mp =
+        std::find_if(in.map.points.begin(), in.map.points.end(), [&](const auto& m) { return m.axis_value == f; });
+    if (mp == in.map.points.end()) throw std::logic_error("phase-diagram: no window map point at a grid frequency");
     for (const double a : amplitudes) {
       Point pt;
       pt.frequency = f;
       pt.amplitude = a;
       const double omega = 2.0 * std::numbers::pi * f;
-      pt.accel_over_g = gravity > 0.0 ? a * omega * omega / gravity : std::numeric_limits<double>::infinity();
+      pt.accel_over_g = in.system.gravity > 0.0 ? a * omega * omega / in.system.gravity
+                                                : std::numeric_limits<double>::infinity();
       for (int k = 0; k < runs; ++k) pt.runs.push_back(&results.at({f, a, std::uint32_t(k)}));
       double sum = 0.0, sum2 = 0.0;
+      std::vector<double> ratios;
+      std::vector<bool> segregated;
       for (const auto* r : pt.runs) {
         pt.segregated_runs += r->verdict.segregated ? 1 : 0;
         sum += r->verdict.ratio;
         sum2 += r->verdict.ratio * r->verdict.ratio;
         pt.p_min = std::min(pt.p_min, r->verdict.p_value);
         pt.p_max = std::max(pt.p_max, r->verdict.p_value);
+        ratios.push_back(r->verdict.ratio);
+        segregated.push_back(r->verdict.segregated);
       }
       const double n = double(runs);
       pt.ratio_mean = sum / n;
       if (runs > 1) pt.ratio_error = std::sqrt(std::max(0.0, (sum2 - n * pt.ratio_mean * pt.ratio_mean) / (n - 1)) / n);
-      if (mp == map.points.end()) throw std::logic_error("phase-diagram: no window map point at a grid frequency");
-      pt.region = ps::classify(*mp, a);
+      pt.ratio = seed_interval(ratios);
+      pt.decided = point_verdict(segregated, pt.ratio, in.threshold);
+      pt.held_since = 0.0;
+      for (const auto* r : pt.runs)
+        pt.held_since = std::max(pt.held_since, history_held_since(r->history_time, r->history_segregated));
+      if (pt.runs.front()->history_time.empty()) pt.held_since = kNaN;
+      for (const PredictionLevel level : kPredictionLevels) {
+        std::vector<Standing> standings;
+        for (const auto& w : mp->species) standings.push_back(standing(w, level, a));
+        LevelPrediction& lp = pt.levels[std::size_t(level)];
+        lp.region = region_at(*mp, level, a);
+        lp.paper = paper_rule(standings);
+        lp.strict = strict_rule(standings);
+        lp.boundary_distance = boundary_distance(*mp, level, a);
+      }
+      pt.region = pt.at(PredictionLevel::UniquePeriod1).region;
+      // τ1 by the multipliers of the stable period-1 orbit at (f, Γ), per species (none at Γ = 0).
+      pt.times.resize(species);
+      for (std::size_t s = 0; s < species; ++s) {
+        ps::OrbitParams op = in.base;
+        op.restitution = in.spec[s].restitution;
+        op.frequency = f;
+        pt.times[s].tau1_orbit = a > 0.0 ? multiplier_tau1(ps::all_orbits(op, a)) : core::kInf;
+      }
+      if (!pt.runs.front()->time_scales.empty()) {
+        for (std::size_t s = 0; s < species; ++s) {
+          SpeciesTimes& t = pt.times[s];
+          t.tau1_measured = t.tau2_measured = t.tau2_enskog = 0.0;
+          for (const auto* r : pt.runs) {
+            const std::vector<double> enskog = enskog_free_times(*r, in.system);
+            t.tau1_measured += r->time_scales.at(s).return_time() / n;
+            t.tau2_measured += r->time_scales.at(s).mean_free_time() / n;
+            t.tau2_enskog += enskog.at(s) / n;
+          }
+        }
+      }
       points.push_back(pt);
     }
   }
@@ -515,29 +576,6 @@ std::vector<Point> make_points(const std::vector<double>& frequencies, const std
 }
 
 // ---- outputs -------------------------------------------------------------------------
-
-void write_points_csv(const fs::path& path, Metadata metadata, const std::vector<Point>& points,
-                      const std::vector<std::string>& species) {
-  metadata.push_back(
-      {"columns",
-       fmt::format("f, gamma: the point; gamma_omega2_over_g: peak plate acceleration over g; runs; segregated_runs: "
-                   "runs whose verdict is segregated; verdict: segregated (every run), mixed (none) or split; "
-                   "ratio_mean, ratio_error: S/S_relabelled over the runs (standard error, nan for one run); p_min, "
-                   "p_max: the runs' p-values against random relabellings; predicted_region (unique period-1 level, "
-                   "ps::classify): all (every species in PS), only_<species> (only that one), others_only (three or more "
-                   "species: {} not in PS, some other in PS), none; expected: segregated (all), mixed (none) or open; agrees: "
-                   "yes/no, empty where open",
-                   species.front()),
-       ""});
-  CsvWriter csv(path, metadata,
-                {"f", "gamma", "gamma_omega2_over_g", "runs", "segregated_runs", "verdict", "ratio_mean", "ratio_error",
-                 "p_min", "p_max", "predicted_region", "expected", "agrees"});
-  for (const auto& p : points)
-    csv.row(p.frequency, p.amplitude, p.accel_over_g, std::int64_t(p.runs.size()), std::int64_t(p.segregated_runs),
-            p.verdict(), p.ratio_mean, p.ratio_error, p.p_min, p.p_max, region_code(p.region, species),
-            std::string(expected_text(p.expected())), p.agrees());
-  csv.close();
-}
 
 // A row whose width is known only at run time (per-species columns), field by field.
 struct RowFields {
@@ -551,16 +589,59 @@ struct RowFields {
   }
 };
 
-// The Enskog mean free time of each species in a run, from its measured temperatures.
-std::vector<double> enskog_free_times(const RunResult& r, const edmd::SystemParams& system) {
-  std::vector<double> density, temperature, out;
-  for (std::size_t s = 0; s < r.time_scales.size(); ++s) {
-    density.push_back(double(r.time_scales[s].beads) / (system.box * system.box));
-    temperature.push_back(r.time_scales[s].temperature);
+void write_points_csv(const fs::path& path, Metadata metadata, const std::vector<Point>& points,
+                      const std::vector<std::string>& species, double threshold) {
+  metadata.push_back(
+      {"columns",
+       fmt::format(
+           "f, gamma: the point; gamma_omega2_over_g: peak plate acceleration over g; runs; segregated_runs: runs whose "
+           "verdict is segregated; verdict: segregated or mixed where every run says so and (two or more runs) the 95% "
+           "Student-t interval of S/S_relabelled over the runs, [ratio_ci_low, ratio_ci_high], lies wholly on that side "
+           "of verdict.threshold = {}; undecided where the runs disagree or that interval holds the threshold; "
+           "ratio_mean, ratio_error: S/S_relabelled over the runs (standard error, nan for one run); p_min, p_max: the "
+           "runs' p-values against random relabellings; held_since: the latest, over the runs, of the time from which "
+           "the run's verdict history (verdict.history_interval) has not changed (nan without history); "
+           "predicted_region (unique period-1 level, ps::classify): all (every species in PS), only_<species> (only "
+           "that one), others_only (three or more species: {} not in PS, some other in PS), none; expected: the strict "
+           "rule there, segregated (all), mixed (none) or open; agrees: yes/no, empty where open or undecided; then for "
+           "each level L of stable (the primary orbit's stable interval), unique (unique period-1 intervals) and closed "
+           "(closed forms, Gamma_min fold to Gamma_max pitchfork): region_L as predicted_region; paper_L: the paper's "
+           "rule, segregated where every species is in PS or where some are and every other is past its window's top "
+           "(the gray band), else mixed; strict_L: the strict rule; agrees_paper_L, agrees_strict_L; "
+           "boundary_distance_L: in Gamma to the nearest window end of any species at that level (inf without any); "
+           "then per species s: tau1_orbit_s = T / ln(1/max|lambda|) of the stable admissible period-1 orbit at (f, "
+           "Gamma) (the slowest if several; inf where there is none), T = 1/f; and with [time_scales], means over the "
+           "runs: tau1_s measured (the return to the orbit after a collision), tau2_s measured (mean free time between "
+           "bead-bead collisions), tau2_enskog_s; tau1_over_tau2_s = tau1_s / tau2_s and tau1_orbit_over_tau2_s = "
+           "tau1_orbit_s / tau2_s (the paper's criterion: PS survives for tau1 < tau2)",
+           format_number(threshold), species.front()),
+       ""});
+  std::vector<std::string> header = {"f", "gamma", "gamma_omega2_over_g", "runs", "segregated_runs", "verdict",
+                                     "ratio_mean", "ratio_error", "ratio_ci_low", "ratio_ci_high", "p_min", "p_max",
+                                     "held_since", "predicted_region", "expected", "agrees"};
+  for (const PredictionLevel level : kPredictionLevels)
+    for (const char* c : {"region_", "paper_", "strict_", "agrees_paper_", "agrees_strict_", "boundary_distance_"})
+      header.push_back(c + std::string(level_code(level)));
+  for (const auto& name : species)
+    for (const char* c : {"tau1_orbit_", "tau1_", "tau2_", "tau2_enskog_", "tau1_over_tau2_", "tau1_orbit_over_tau2_"})
+      header.push_back(c + name);
+  CsvWriter csv(path, metadata, header);
+  for (const auto& p : points) {
+    RowFields row;
+    row.add(p.frequency, p.amplitude, p.accel_over_g, std::int64_t(p.runs.size()), std::int64_t(p.segregated_runs),
+            p.verdict(), p.ratio_mean, p.ratio_error, p.ratio.low(), p.ratio.high(), p.p_min, p.p_max, p.held_since,
+            region_code(p.region, species), std::string(expected_text(p.expected())), p.agrees());
+    for (const PredictionLevel level : kPredictionLevels) {
+      const LevelPrediction& l = p.at(level);
+      row.add(region_code(l.region, species), std::string(expected_text(l.paper)), std::string(expected_text(l.strict)),
+              agreement(l.paper, p.decided), agreement(l.strict, p.decided), l.boundary_distance);
+    }
+    for (const SpeciesTimes& t : p.times)
+      row.add(t.tau1_orbit, t.tau1_measured, t.tau2_measured, t.tau2_enskog, t.tau1_measured / t.tau2_measured,
+              t.tau1_orbit / t.tau2_measured);
+    csv.row_fields(row.fields);
   }
-  for (std::size_t s = 0; s < r.time_scales.size(); ++s)
-    out.push_back(edmd::enskog_mean_free_time(s, density, temperature, r.area_fraction));
-  return out;
+  csv.close();
 }
 
 // `scales`: the runs measured [time_scales].
@@ -669,7 +750,7 @@ std::string figure_script(const FigureOptions& fig, const SceneDocument& doc, co
   };
   marks("segregated", 3, 2.6, "#ffb000", "simulated: segregated");
   marks("mixed", 8, 2.2, "#3399ff", "simulated: mixed");
-  marks("split", 6, 2.2, "#ff66cc", "simulated: split between runs");
+  marks("undecided", 6, 2.2, "#ff66cc", "simulated: undecided (runs disagree, or the threshold within the 95% interval)");
   return regions_figure_script(fig, plot, map, names);
 }
 
@@ -925,10 +1006,13 @@ std::vector<fs::path> write_sweep_outputs(const SceneDocument& doc, const Sweep&
     metadata.push_back(m);
     if (m.key == "observe.figure" && flags.no_figures) metadata.back().value = "off (--no-figures)";
   }
-  metadata.push_back({"prediction.level", "unique period-1 (ps::classify)", ""});
+  metadata.push_back({"prediction.level", "unique period-1 (ps::classify) for predicted_region, expected, agrees", ""});
+  metadata.push_back({"prediction.levels", "stable, unique (period-1), closed (forms): the _L columns", ""});
+  metadata.push_back({"prediction.near_boundary", format_number(kNearBoundary),
+                      "Gamma: the summary's agreement counts points this close to a window end apart"});
   metadata.push_back({"prediction.max_error", fmt::format("{:.3g}", map.max_error), "bead diameters"});
   batch.track_as("phase-diagram " + scene.name);
-  write_points_csv(batch.stage("phase_diagram.csv"), metadata, points, sweep.names);
+  write_points_csv(batch.stage("phase_diagram.csv"), metadata, points, sweep.names, sweep.verdict.threshold);
   write_runs_csv(batch.stage("phase_diagram_runs.csv"), metadata, points, sweep.names, sweep.time_scales.has_value(),
                  scene.system);
   if (sweep.history_interval > 0.0) write_history_csv(batch.stage("phase_diagram_history.csv"), metadata, points);
@@ -941,6 +1025,77 @@ std::vector<fs::path> write_sweep_outputs(const SceneDocument& doc, const Sweep&
   return batch.commit();
 }
 
+// The agreement of every level under both rules with the decided verdicts, away from the
+// level's boundaries and within kNearBoundary of one.
+void print_level_agreement(const std::vector<Point>& points) {
+  fmt::print("  agreement by level and rule (points decided and predicted definite; near: within {} in Γ of a window "
+             "end of that level):\n",
+             format_number(kNearBoundary));
+  fmt::print("    {:<16} {:<7} {:>9} {:>9}\n", "level", "rule", "away", "near");
+  for (const PredictionLevel level : kPredictionLevels)
+    for (const bool paper : {true, false}) {
+      int agree[2] = {0, 0}, total[2] = {0, 0};  // [away, near]
+      for (const auto& pt : points) {
+        const LevelPrediction& l = pt.at(level);
+        const std::string a = agreement(paper ? l.paper : l.strict, pt.decided);
+        if (a.empty()) continue;
+        const int near = l.boundary_distance < kNearBoundary ? 1 : 0;
+        ++total[near];
+        agree[near] += a == "yes" ? 1 : 0;
+      }
+      fmt::print("    {:<16} {:<7} {:>9} {:>9}\n", level_text(level), paper ? "paper" : "strict",
+                 fmt::format("{}/{}", agree[0], total[0]), fmt::format("{}/{}", agree[1], total[1]));
+    }
+}
+
+// How well τ1/τ2 < threshold separates segregated from mixed points, per species, by both τ1s.
+void print_time_scale_separation(const std::vector<Point>& points, const std::vector<std::string>& names) {
+  for (std::size_t s = 0; s < names.size(); ++s) {
+    std::vector<double> measured, orbit;
+    std::vector<bool> segregated;
+    for (const auto& pt : points) {
+      if (pt.decided == PointVerdict::Undecided || s >= pt.times.size()) continue;
+      measured.push_back(pt.times[s].tau1_measured / pt.times[s].tau2_measured);
+      orbit.push_back(pt.times[s].tau1_orbit / pt.times[s].tau2_measured);
+      segregated.push_back(pt.decided == PointVerdict::Segregated);
+    }
+    const Separation m = best_threshold(measured, segregated), o = best_threshold(orbit, segregated);
+    fmt::print("  τ1/τ2 of {} (segregated predicted below a threshold, best threshold): measured τ1 {:.3g} right of "
+               "{} at {:.3g}; τ1 by the multipliers {:.3g} right of {} at {:.3g}\n",
+               names[s], m.accuracy, m.count, m.threshold, o.accuracy, o.count, o.threshold);
+  }
+}
+
+// Holds, as fractions of t_end, for which run.early_stop_hold is replayed on the histories.
+constexpr double kReplayedHolds[] = {0.05, 0.1, 0.2, 0.4};
+
+// run.early_stop_hold replayed on the full-length runs' histories (the rule is deterministic:
+// the history says exactly where it would stop and what the verdict would be there).
+void print_early_stop_replay(const std::vector<Point>& points, double t_end) {
+  std::vector<const RunResult*> full;
+  for (const auto& pt : points)
+    for (const auto* r : pt.runs)
+      if (!r->stopped_early && !r->history_time.empty()) full.push_back(r);
+  if (full.empty()) return;
+  fmt::print("  early stop replayed on the histories of {} full-length runs:\n", full.size());
+  for (const double fraction : kReplayedHolds) {
+    const double hold = fraction * t_end;
+    int stopped = 0, changed = 0;
+    double saved = 0.0;
+    for (const auto* r : full) {
+      const auto k = early_stop_sample(r->history_time, r->history_segregated, hold, t_end);
+      if (!k) continue;
+      ++stopped;
+      changed += (r->history_segregated[*k] != 0) != r->verdict.segregated ? 1 : 0;
+      saved += t_end - r->history_time[*k];
+    }
+    fmt::print("    hold {} ({} x t_end): {} runs stop early, {} with another verdict than the full run's; {:.3g}% of "
+               "the simulated time saved\n",
+               format_number(hold), format_number(fraction), stopped, changed,
+               100.0 * saved / (t_end * double(full.size())));
+  }
+}
+
 void print_sweep_summary(const Sweep& sweep, const std::vector<Point>& points, const Results& results,
                          const SweepRuns& runs, const ps::WindowMap& map, double predict_seconds) {
   const SimulateScene& scene = sweep.scene;
@@ -950,21 +1105,24 @@ void print_sweep_summary(const Sweep& sweep, const std::vector<Point>& points, c
              scene.name, p.total(), format_number(p.box), format_number(p.room), format_number(p.gravity),
              sweep.frequencies.size(), sweep.amplitudes.size(), scene.runs, scene.runs == 1 ? "" : "s", format_number(scene.t_end),
              p.seed, scene.runs == 1 ? "" : fmt::format("..{}", p.seed + std::uint64_t(scene.runs - 1)));
-  fmt::print("  {:>8} {:>8} {:>8}  {:<28} {:<10} {:>16}  {}\n", "f", "Γ", "Γω²/g", "predicted (unique period-1)",
+  fmt::print("  {:>8} {:>8} {:>8}  {:<28} {:<14} {:>16}  {}\n", "f", "Γ", "Γω²/g", "predicted (unique period-1)",
              "simulated", "S/S_relabelled", "agrees");
-  int agree = 0, definite = 0, open_segregated = 0, open = 0, below_g = 0, below_g_disagree = 0;
+  int agree = 0, definite = 0, undecided = 0, open_segregated = 0, open = 0, below_g = 0, below_g_disagree = 0;
   for (const auto& pt : points) {
     const std::string ratio = scene.runs > 1 ? fmt::format("{:.3g} ± {:.2g}", pt.ratio_mean, pt.ratio_error)
                                              : fmt::format("{:.3g}", pt.ratio_mean);
     std::string verdict = pt.verdict();
-    if (verdict == "split") verdict = fmt::format("split {}/{}", pt.segregated_runs, pt.runs.size());
+    if (pt.decided == PointVerdict::Undecided)
+      verdict = fmt::format("undecided {}/{}", pt.segregated_runs, pt.runs.size());
     const std::string agrees = pt.agrees();
-    fmt::print("  {:>8} {:>8} {:>8.3g}  {:<28} {:<10} {:>16}  {}\n", format_number(pt.frequency),
+    fmt::print("  {:>8} {:>8} {:>8.3g}  {:<28} {:<14} {:>16}  {}\n", format_number(pt.frequency),
                format_number(pt.amplitude), pt.accel_over_g, region_text(pt.region, sweep.names), verdict, ratio,
-               agrees.empty() ? "(open)" : agrees);
-    if (agrees.empty()) {
+               agrees.empty() ? (pt.expected() == Expected::Open ? "(open)" : "(undecided)") : agrees);
+    if (pt.expected() == Expected::Open) {
       ++open;
-      open_segregated += pt.verdict() == "segregated" ? 1 : 0;
+      open_segregated += pt.decided == PointVerdict::Segregated ? 1 : 0;
+    } else if (agrees.empty()) {
+      ++undecided;
     } else {
       ++definite;
       agree += agrees == "yes" ? 1 : 0;
@@ -975,16 +1133,23 @@ void print_sweep_summary(const Sweep& sweep, const std::vector<Point>& points, c
     }
   }
   fmt::print("  agreement: {} of {} points where the prediction is definite (every species in PS: segregated; none: "
-             "mixed){}\n",
+             "mixed){}{}\n",
              agree, definite,
              below_g > 0 && agree < definite
                  ? fmt::format("; {} of the {} disagreements at Γω² < g, where the paper does not claim agreement",
                                below_g_disagree, definite - agree)
-                 : "");
+                 : "",
+             undecided > 0 ? fmt::format("; {} more undecided (runs disagree, or verdict.threshold within the 95% "
+                                         "interval of S/S_relabelled: with 2 runs t = 12.7, 3 runs 4.30)",
+                                         undecided)
+                           : "");
   if (open > 0)
     fmt::print("  where only some species are in PS: {} of {} points segregated (the paper: A can drive B out of its "
                "bifurcation)\n",
                open_segregated, open);
+  print_level_agreement(points);
+  if (sweep.time_scales) print_time_scale_separation(points, sweep.names);
+  if (sweep.history_interval > 0.0) print_early_stop_replay(points, scene.t_end);
   std::int64_t events = 0, tc = 0, checks = 0;  // of this sweep's runs (the checkpoint may hold others)
   double overlap = 0.0, penetration = 0.0, run_wall = 0.0;
   for (const auto& pt : points)
@@ -1049,7 +1214,8 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   Results results;  // every finished run, this grid's and (from the checkpoint) others'
   const SweepRuns runs = run_sweep(sweep, flags, results);
   const std::vector<Point> points =
-      make_points(sweep.frequencies, sweep.amplitudes, scene.runs, results, map, scene.system.gravity);
+      make_points(sweep.frequencies, sweep.amplitudes, scene.runs, results,
+                  PointInputs{map, sweep.base, sweep.spec, scene.system, sweep.verdict.threshold});
   OutputBatch batch(scene.output_dir);
   const auto written = write_sweep_outputs(doc, sweep, points, map, flags, invocation, batch);
   std::error_code ec;

@@ -61,7 +61,7 @@ const TableSpec& map_scene_schema() {
                                   "(unique period-1 level), exact ends solid, closed forms dashed",
                                   figure_keys(1100, 800), true);
     figure.keys.push_back(integer_key("gamma_grid", 240, Range::between(10, 10000), "",
-                                      "Gamma cells per axis value for the shading (ps::classify at each centre)"));
+                                      "unused since the shading became polygons between the window ends (accepted for older scenes)"));
     figure.keys.push_back(number_key("gamma_max", 0.0, Range::at_least(0), "bead diameters",
                                      "top of the Gamma axis; 0 for 1.1 x the largest stable end"));
     TableSpec closed = table_spec("closed_form_error",

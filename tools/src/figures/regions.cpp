@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -21,15 +22,48 @@ const char* species_colour(std::size_t s) {
   return colours[s % (sizeof colours / sizeof colours[0])];
 }
 
-// Region shades: every species in PS dark, only the first light gray, only others pale blue.
-int region_colour(ps::Region r) {
+int shade_colour(Shade r) {
   switch (r) {
-    case ps::Region::AllPS: return 0x404040;
-    case ps::Region::FirstOnly: return 0xb4b4b4;
-    case ps::Region::OtherOnly: return 0xcfdff0;
-    case ps::Region::None: return 0xffffff;
+    case Shade::AllPS: return 0x404040;
+    case Shade::GrayBand: return 0x8c8c8c;
+    case Shade::FirstOnly: return 0xc8c8c8;
+    case Shade::OtherOnly: return 0xcfdff0;
+    case Shade::None: return 0xffffff;
   }
   return 0xffffff;
+}
+
+// Strips between neighbouring axis values: the curves are straight there, the region
+// boundaries of a strip too; 8 keep a crossing of two species' curves within 1/8 of a step.
+constexpr int kStripsPerStep = 8;
+
+// One species' unique intervals at a fraction t of the way from point a to point b; with as
+// many intervals at both, interpolated, else a's in a strip whose centre is nearer a.
+std::vector<ps::GammaInterval> interpolated(const ps::SpeciesWindow& a, const ps::SpeciesWindow& b, double t,
+                                            bool nearer_a) {
+  if (a.unique.size() != b.unique.size()) return nearer_a ? a.unique : b.unique;
+  std::vector<ps::GammaInterval> out = a.unique;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    out[k].low.gamma = (1.0 - t) * a.unique[k].low.gamma + t * b.unique[k].low.gamma;
+    out[k].high.gamma = (1.0 - t) * a.unique[k].high.gamma + t * b.unique[k].high.gamma;
+  }
+  return out;
+}
+
+ps::WindowMapPoint interpolated(const ps::WindowMapPoint& a, const ps::WindowMapPoint& b, double t, bool nearer_a) {
+  ps::WindowMapPoint out = a;
+  for (std::size_t s = 0; s < out.species.size(); ++s)
+    out.species[s].unique = interpolated(a.species[s], b.species[s], t, nearer_a);
+  return out;
+}
+
+// Every unique end of every species, in a fixed order (species, interval, low/high), clipped to [0, top].
+std::vector<double> ends_of(const ps::WindowMapPoint& p, double top) {
+  std::vector<double> out;
+  for (const auto& w : p.species)
+    for (const auto& u : w.unique)
+      for (const double g : {u.low.gamma, u.high.gamma}) out.push_back(std::clamp(g, 0.0, top));
+  return out;
 }
 
 // Cell edges around each axis value: midpoints (geometric on a log axis).
@@ -49,6 +83,80 @@ std::vector<double> cell_edges(const std::vector<double>& x, bool log_scale) {
 
 }  // namespace
 
+Shade shade_of(const ps::WindowMapPoint& point, double gamma) {
+  const ps::Region r = ps::classify(point, gamma);
+  switch (r) {
+    case ps::Region::AllPS: return Shade::AllPS;
+    case ps::Region::None: return Shade::None;
+    default: break;
+  }
+  // Some in PS: the gray band if every species not in PS is at or past its last unique end.
+  const bool gray = std::all_of(point.species.begin(), point.species.end(), [&](const ps::SpeciesWindow& w) {
+    const bool in = std::any_of(w.unique.begin(), w.unique.end(),
+                                [&](const ps::GammaInterval& u) { return gamma > u.low.gamma && gamma < u.high.gamma; });
+    return in || (!w.unique.empty() && gamma >= w.unique.back().high.gamma);
+  });
+  if (gray) return Shade::GrayBand;
+  return r == ps::Region::FirstOnly ? Shade::FirstOnly : Shade::OtherOnly;
+}
+
+std::vector<ShadePolygon> shade_polygons(const ps::WindowMap& map, double top, bool log_scale, int strips) {
+  std::vector<ShadePolygon> out;
+  const auto& pts = map.points;
+  if (pts.empty() || strips < 1) return out;
+  std::vector<double> x;
+  for (const auto& p : pts) x.push_back(p.axis_value);
+  const auto edges = cell_edges(x, log_scale);
+  const auto along = [&](double a, double b, double t) {
+    return log_scale ? std::exp((1.0 - t) * std::log(a) + t * std::log(b)) : (1.0 - t) * a + t * b;
+  };
+  // One strip from (xa, pa) to (xb, pb): the ends pair up by their fixed order; between
+  // consecutive ends (ordered at the strip's centre) a quadrilateral, shaded at its centre.
+  const auto strip = [&](double xa, const ps::WindowMapPoint& pa, double xb, const ps::WindowMapPoint& pb,
+                         const ps::WindowMapPoint& centre) {
+    std::vector<double> ea = ends_of(pa, top), eb = ends_of(pb, top), ec = ends_of(centre, top);
+    if (ea.size() != eb.size() || ea.size() != ec.size())
+      throw std::logic_error("shade_polygons: a strip's edges have different window ends");  // counts are per strip
+    std::vector<std::size_t> order(ec.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return ec[i] < ec[j]; });
+    std::vector<double> la = {0.0}, lb = {0.0}, lc = {0.0};
+    for (const std::size_t k : order) {
+      la.push_back(ea[k]);
+      lb.push_back(eb[k]);
+      lc.push_back(ec[k]);
+    }
+    la.push_back(top);
+    lb.push_back(top);
+    lc.push_back(top);
+    for (std::size_t k = 0; k + 1 < la.size(); ++k) {
+      if (la[k + 1] <= la[k] && lb[k + 1] <= lb[k]) continue;  // empty band
+      const Shade shade = shade_of(centre, 0.5 * (lc[k] + lc[k + 1]));
+      if (shade == Shade::None) continue;
+      // Merged with the band below when it has the same shade (fewer, larger polygons).
+      if (!out.empty() && out.back().shade == shade && out.back().vertices.size() == 4 &&
+          out.back().vertices[0].first == xa && out.back().vertices[2].first == xb &&
+          out.back().vertices[3].second == la[k] && out.back().vertices[2].second == lb[k]) {
+        out.back().vertices[2].second = lb[k + 1];
+        out.back().vertices[3].second = la[k + 1];
+        continue;
+      }
+      out.push_back({shade, {{xa, la[k]}, {xb, lb[k]}, {xb, lb[k + 1]}, {xa, la[k + 1]}}});
+    }
+  };
+  // The outer half-steps: the first and last values' own windows.
+  strip(edges.front(), pts.front(), x.front(), pts.front(), pts.front());
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i)
+    for (int j = 0; j < strips; ++j) {
+      const double ta = double(j) / strips, tb = double(j + 1) / strips, tc = 0.5 * (ta + tb);
+      const bool nearer_a = tc < 0.5;
+      strip(along(x[i], x[i + 1], ta), interpolated(pts[i], pts[i + 1], ta, nearer_a), along(x[i], x[i + 1], tb),
+            interpolated(pts[i], pts[i + 1], tb, nearer_a), interpolated(pts[i], pts[i + 1], tc, nearer_a));
+    }
+  strip(x.back(), pts.back(), edges.back(), pts.back(), pts.back());
+  return out;
+}
+
 double regions_gamma_top(const ps::WindowMap& map, double gamma_max) {
   if (gamma_max > 0.0) return gamma_max;
   double top = 0.0;
@@ -63,7 +171,6 @@ double regions_gamma_top(const ps::WindowMap& map, double gamma_max) {
 std::string regions_figure_script(const FigureOptions& fig, const RegionsPlot& plot, const ps::WindowMap& map,
                                   const std::vector<std::string>& species) {
   const double top = regions_gamma_top(map, plot.gamma_max);
-  const std::int64_t gamma_grid = plot.gamma_grid;
   std::vector<double> values;
   for (const auto& pt : map.points) values.push_back(pt.axis_value);
   std::string s = "# " + plot.comment + "\n";
@@ -75,26 +182,15 @@ std::string regions_figure_script(const FigureOptions& fig, const RegionsPlot& p
                    format_number(top));
   s += "set key below left Left reverse maxcols 4\nset style fill solid 1.0 noborder\nset grid front lc rgb '#888888'\n";
 
-  // The shading: the Γ cells of each axis value classified at their centres, runs of one
-  // region merged into one box; boxes overlap their neighbours slightly (no seams).
-  s += "$cells << EOD\n";
-  const double dy = top / double(gamma_grid);
-  for (std::size_t i = 0; i < map.points.size(); ++i) {
-    const auto& pt = map.points[i];
-    const double widen = 0.02 * (edges[i + 1] - edges[i]);
-    std::int64_t k = 0;
-    while (k < gamma_grid) {
-      const ps::Region r = ps::classify(pt, (double(k) + 0.5) * dy);
-      std::int64_t m = k + 1;
-      while (m < gamma_grid && ps::classify(pt, (double(m) + 0.5) * dy) == r) ++m;
-      if (r != ps::Region::None)
-        s += fmt::format("{} {} {} {} {} {} {}\n", format_number(pt.axis_value), format_number(edges[i] - widen),
-                         format_number(edges[i + 1] + widen), format_number(0.5 * double(k + m) * dy),
-                         format_number(double(k) * dy), format_number(double(m) * dy), region_colour(r));
-      k = m;
-    }
+  // The shading: polygons bounded by the window ends (shade_polygons), behind the curves.
+  int object = 0;
+  for (const auto& poly : shade_polygons(map, top, plot.log_scale, kStripsPerStep)) {
+    std::vector<std::string> at;
+    for (const auto& [x, y] : poly.vertices) at.push_back(fmt::format("{},{}", format_number(x), format_number(y)));
+    s += fmt::format("set object {} polygon from {} to {} fc rgb '#{:06x}' fillstyle solid 1.0 border lc rgb '#{:06x}' "
+                     "lw 0.5 behind\n",
+                     ++object, join(at, " to "), at.front(), shade_colour(poly.shade), shade_colour(poly.shade));
   }
-  s += "EOD\n";
   // The curves: per species, unique interval ends (solid), the stable high end (dotted), closed forms (dashed).
   std::size_t max_unique = 1;
   for (const auto& pt : map.points)
@@ -115,15 +211,17 @@ std::string regions_figure_script(const FigureOptions& fig, const RegionsPlot& p
     s += "EOD\n";
   }
   s += plot.overlay_data;
-  std::vector<std::string> clauses = {"$cells using 1:4:2:3:5:6:7 with boxxy fc rgb variable notitle"};
-  clauses.push_back(fmt::format("NaN with boxes fc rgb '#{:06x}' title {}", region_colour(ps::Region::AllPS),
-                                gnuplot_string(species.size() > 1 ? "all species in PS" : "in PS")));
+  std::vector<std::string> clauses = {fmt::format("NaN with boxes fc rgb '#{:06x}' title {}",
+                                                  shade_colour(Shade::AllPS),
+                                                  gnuplot_string(species.size() > 1 ? "all species in PS" : "in PS"))};
   if (species.size() > 1) {
-    clauses.push_back(fmt::format("NaN with boxes fc rgb '#{:06x}' title {}", region_colour(ps::Region::FirstOnly),
-                                  gnuplot_string("only " + species.front() + " in PS")));
-    clauses.push_back(fmt::format("NaN with boxes fc rgb '#{:06x}' title {}", region_colour(ps::Region::OtherOnly),
-                                  gnuplot_string(species.size() == 2 ? "only " + species[1] + " in PS"
-                                                                     : "only others in PS")));
+    clauses.push_back(fmt::format("NaN with boxes fc rgb '#{:06x}' title {}", shade_colour(Shade::GrayBand),
+                                  gnuplot_string("gray band: the others past their window's top")));
+    clauses.push_back(fmt::format("NaN with boxes fc rgb '#{:06x}' title {}", shade_colour(Shade::FirstOnly),
+                                  gnuplot_string("only " + species.front() + " in PS (otherwise)")));
+    clauses.push_back(fmt::format("NaN with boxes fc rgb '#{:06x}' title {}", shade_colour(Shade::OtherOnly),
+                                  gnuplot_string(species.size() == 2 ? "only " + species[1] + " in PS (otherwise)"
+                                                                     : "only others in PS (otherwise)")));
   }
   for (std::size_t sp = 0; sp < species.size(); ++sp) {
     const std::string c = species_colour(sp);
