@@ -32,7 +32,7 @@ const char* to_string(RunStatus s) noexcept {
 std::string RunSummary::report() const {
   std::ostringstream out;
   out << to_string(status) << ": " << impacts << " impacts, " << accumulations << " accumulations, "
-      << liftoffs << " lift-offs; largest contact-time bracket " << max_time_error << " periods";
+      << liftoffs << " lift-offs; largest contact-time error bound " << max_time_error << " periods";
   return out.str();
 }
 

@@ -34,6 +34,12 @@ constexpr double kUlpFloor = 2.0 * std::numeric_limits<double>::epsilon();
 // "no contact": the minimum is then located exactly instead.
 constexpr double kLowerBoundTrust = 64.0 * std::numeric_limits<double>::epsilon();
 
+// Rounding of a double gap value (FlightGap's increments), in ulps of the size of its terms
+// |z0| + H + Γ(1 + |φ0|) + |v0| s + g s²/2 + Γωs: a dozen roundings of terms of that size,
+// including sin and cos (≤ 1 ulp each) and the reduction of φ0 by a rounded 2π. Checked
+// against a long-double gap in tests/core/contact_test.cpp.
+constexpr double kGapRoundingUlps = 16.0;
+
 // sin x - x without cancellation for small |x| (Taylor series to x^15, relative error
 // < 1e-17 for |x| < 0.5).
 double sin_minus_x(double x) noexcept {
@@ -345,12 +351,26 @@ Contact ContactSolver::first_contact(const FlightStart& start) const {
   const double scale = room + amp;
   const PieceSearch search(probe, tol, options_.max_root_iterations);
 
+  // The time the gap's rounding can move a contact: ρ bounds the rounding of a double gap
+  // at s (kGapRoundingUlps ulps of its terms); the true gap, within ρ of it and with
+  // |d''| <= M, crosses zero within δ of s where w δ - M δ²/2 = ρ.
+  const double curvature_bound = g + amp * omega * omega;
+  auto rounding_time = [&](double s, double speed) {
+    const double terms = std::abs(start.z) + room + amp + amp * std::abs(start.phase) + std::abs(start.v) * s +
+                         0.5 * g * s * s + amp * omega * s;
+    const double rho = kGapRoundingUlps * std::numeric_limits<double>::epsilon() * terms;
+    const double disc = speed * speed - 2.0 * curvature_bound * rho;
+    if (disc >= 0.0 && speed > 0.0) return 2.0 * rho / (speed + std::sqrt(disc));
+    return curvature_bound > 0.0 ? std::sqrt(2.0 * rho / curvature_bound) : kInf;
+  };
+
   auto found = [&](Plate plate, const Bracket& b) {
     result.status = ContactStatus::Found;
     result.plate = plate;
     result.time = b.hi;
-    result.time_error = b.hi - b.lo;
+    result.bracket = b.hi - b.lo;
     result.approach_speed = std::max(0.0, -probe.rate(plate, b.hi));
+    result.time_error = result.bracket + rounding_time(b.hi, result.approach_speed);
     return result;
   };
 

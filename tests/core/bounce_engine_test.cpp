@@ -112,6 +112,9 @@ std::string describe(const BeadPlateParams& p, double z, double v) {
 
 }  // namespace
 
+// Largest contact-time error bound expected over a run with chattering, in periods (see its use).
+constexpr double kChatterTimeErrorBound = 1e-6;
+
 TEST_CASE("engine: invariants over random long runs") {
   std::mt19937_64 rng(77);
   auto U = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
@@ -147,7 +150,10 @@ TEST_CASE("engine: invariants over random long runs") {
     }
     // The run ends exactly at the requested end.
     REQUIRE(state.time == start.plus_periods(periods));
-    REQUIRE(summary.max_time_error <= 8 * kEps * std::max(1.0, periods));
+    // The contact-time error bounds include the gap's rounding over the approach speed: the
+    // slow last impacts of a chattering sequence (before it is summed) are near-grazing,
+    // with errors of order sqrt(rounding / curvature), ~1e-8 periods; far below a period.
+    REQUIRE(summary.max_time_error < kChatterTimeErrorBound);
     total_events += check.events;
   }
   INFO("events " << total_events << ", riding for ever " << riding_forever);

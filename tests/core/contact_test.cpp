@@ -64,7 +64,7 @@ struct Tally {
   double max_gap_ratio = 0.0;                // |gap at contact| / tolerance
   // The reported time_error against the true error (see check_solve, 3.).
   long bound_checked = 0;
-  double max_error_over_reported = 0.0;  // true error / (reported + the gap's rounding over the rate)
+  double max_error_over_reported = 0.0;  // true error / the reported time_error
 };
 
 // Returns an empty string when the solve is right, else a description of what is wrong.
@@ -94,8 +94,8 @@ std::string check_solve(const BeadPlateParams& params, const FlightStart& st, co
   const ld depth = kDepthUlps * kEps * f.term_scale(S);
   // The solver's time is the late end of its final bracket: the allowed bracket width.
   const double promised = std::max(T * kSolverTol, kBracketUlps * kEps * c.time);
-  const ld bracket = std::max<ld>(c.time_error, promised);
-  if (c.time_error > promised * (1 + 4 * kEps))  // 4 ulps: `promised` is itself rounded
+  const ld bracket = std::max<ld>(c.bracket, promised);
+  if (c.bracket > promised * (1 + 4 * kEps))  // 4 ulps: `promised` is itself rounded
     return "reported bracket wider than the time tolerance";
 
   // 1. No missed contact: both gaps stay above -depth on [0, S - bracket].
@@ -158,17 +158,13 @@ std::string check_solve(const BeadPlateParams& params, const FlightStart& st, co
                         err / T, allowed / T, S);
           return buf;
         }
-        // The reported error (the final bracket's width) bounds the error of the root of
-        // the gap as the solver evaluates it, in double; the true root lies further off by
-        // at most that gap's rounding over the rate, which here always exceeds a tenth of
-        // the bracket (64 ulps of the gap's terms): the two together must hold.
-        const ld rounding = 4.0L * depth / -r;
+        // The reported time_error (the final bracket plus the gap's rounding over the
+        // approach speed, computed by the solver) must bound the true error by itself.
         ++tally.bound_checked;
-        tally.max_error_over_reported =
-            std::max(tally.max_error_over_reported, double(err / (ld(c.time_error) + rounding)));
-        if (err > ld(c.time_error) + rounding) {
-          std::snprintf(buf, sizeof buf, "true time error %.3Le beyond the reported %.3e + rounding %.3Le at s = %.17Le",
-                        err, c.time_error, rounding, S);
+        tally.max_error_over_reported = std::max(tally.max_error_over_reported, double(err / ld(c.time_error)));
+        if (err > ld(c.time_error)) {
+          std::snprintf(buf, sizeof buf, "true time error %.3Le beyond the reported %.3e at s = %.17Le", err,
+                        c.time_error, S);
           return buf;
         }
       } else {

@@ -33,6 +33,6 @@ TEST_CASE("regression: a contact hundreds of periods away costs a bounded number
     REQUIRE(c.time >= (v0 + std::sqrt(v0 * v0 + 2 * g * (z0 - amp))) / g);
     REQUIRE(c.time <= (v0 + std::sqrt(v0 * v0 + 2 * g * (z0 + amp))) / g);
     REQUIRE(c.evaluations <= kMaxEvaluations);
-    REQUIRE(c.time_error <= std::max(ContactOptions{}.time_tolerance / f, kUlpsOfS * std::numeric_limits<double>::epsilon() * c.time));
+    REQUIRE(c.bracket <= std::max(ContactOptions{}.time_tolerance / f, kUlpsOfS * std::numeric_limits<double>::epsilon() * c.time));
   }
 }

@@ -59,7 +59,7 @@ struct BounceEvent {
   double v_before = 0.0;        ///< bead velocity just before
   double v_after = 0.0;         ///< and just after
   double plate_velocity = 0.0;  ///< the plate's velocity at that instant
-  double time_error = 0.0;      ///< the contact's bracket, periods: see Contact::time_error for what it bounds
+  double time_error = 0.0;      ///< bound on the contact time's error, periods (Contact::time_error)
 
   double phase() const noexcept { return time.phase(); }
 };
@@ -98,7 +98,7 @@ struct RunSummary {
   std::int64_t impacts = 0;
   std::int64_t accumulations = 0;
   std::int64_t liftoffs = 0;
-  double max_time_error = 0.0;  ///< largest contact-time bracket, periods
+  double max_time_error = 0.0;  ///< largest contact-time error bound, periods
   std::string report() const;
 };
 
@@ -123,7 +123,7 @@ struct ReturnMapResult {
   double velocity = 0.0;     ///< V': incoming velocity at the next bottom impact
   double phase = 0.0;        ///< φ': its plate phase, unwrapped (φ' = φ + ω·elapsed)
   int top_impacts = 0;       ///< top-plate impacts in between
-  double time_error = 0.0;   ///< largest contact-time bracket used, in periods
+  double time_error = 0.0;   ///< largest contact-time error bound, in periods
   bool ok() const noexcept { return status == Status::Ok; }
 };
 

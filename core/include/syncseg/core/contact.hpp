@@ -17,7 +17,9 @@
 //   * no contact is ever skipped, grazing ones included, except one whose penetration
 //     depth is below the rounding of the gap itself (~1e-16 of the lengths H and Γ);
 //   * the time is returned to within `time_tolerance` periods (default 4e-16 T) or
-//     2 epsilons of s, whichever is wider (no bracket is narrower than an ulp of s);
+//     2 epsilons of s, whichever is wider (no bracket is narrower than an ulp of s), of
+//     the root of the gap as evaluated in double; `time_error` adds the gap's rounding
+//     over the approach speed, and so bounds the error against the exact gap's root;
 //   * the cost is bounded: a bead can meet neither plate while its centre is in the
 //     middle band Γ < z < H - Γ (skipped in closed form, however slowly the bead
 //     crosses it), and a bead that stays within a plate's reach for a whole period
@@ -67,7 +69,13 @@ struct Contact {
   Plate plate = Plate::Bottom;
   double time = 0.0;            ///< s, time after the flight start
   double approach_speed = 0.0;  ///< relative speed towards the plate at contact (≥ 0)
-  double time_error = 0.0;      ///< bracket width: the error vs the double gap's root (add its rounding/speed)
+  /// Bound on |time - the true contact time| (the exact gap's root, same double inputs): the
+  /// final bracket plus the gap's rounding over the approach speed, 2ρ/(w + √(w² - 2Mρ))
+  /// with ρ the gap's rounding bound and M = g + Γω² ≥ |d''|. A bound for a transversal
+  /// contact (w² ≥ 2Mρ); at a grazing one (w² < 2Mρ) the contact itself is decided by
+  /// rounding and this is √(2ρ/M), its order of magnitude.
+  double time_error = 0.0;
+  double bracket = 0.0;         ///< the final bracket's width alone: the error vs the double gap's root
   int evaluations = 0;          ///< gap and gap-derivative evaluations spent
   int pieces = 0;               ///< monotone pieces examined
 
