@@ -79,7 +79,12 @@ add_library(syncseg_tools STATIC
   src/commands/bench/contact_reference.cpp
   src/commands/bench/core.cpp
   src/commands/bench/ps.cpp
-  src/commands/bench/edmd.cpp)
+  src/commands/bench/edmd.cpp
+  src/commands/report/report.cpp
+  src/commands/report/accuracy.cpp
+  src/commands/report/accuracy_core.cpp
+  src/commands/report/accuracy_ps.cpp
+  src/commands/report/accuracy_attractor.cpp)
 target_compile_features(syncseg_tools PUBLIC cxx_std_20)
 # Headers are included as "syncseg/tools/<layer>/<file>.hpp", apart from the libraries'
 # "syncseg/core/...", "syncseg/edmd/...".

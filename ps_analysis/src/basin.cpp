@@ -16,6 +16,11 @@ using core::kTwoPi;
 
 double circular_distance(double a, double b) { return std::abs(std::remainder(a - b, kTwoPi)); }
 
+// The velocity scale of the (V, φ) grid and of velocity matches: max(Γω, √(gH)).
+double basin_velocity_scale(const core::BeadPlateParams& p, double gamma) {
+  return std::max(gamma * p.drive.omega(), std::sqrt(p.gravity * p.room));
+}
+
 struct Impact {
   double t;      // periods
   double phase;  // reduced
@@ -64,25 +69,77 @@ std::string BasinResult::report() const {
   return out.str();
 }
 
+int basin_transient_periods(double primary_max_modulus, const BasinOptions& options) {
+  // Long enough for the slowest linear transient to fall below the tolerance (x 3 for the
+  // nonlinear approach), within the configured bounds.
+  double needed = options.min_transient_periods;
+  if (primary_max_modulus > 0.0 && primary_max_modulus < 1.0)
+    needed = std::max(needed, 3.0 * std::log(options.match_tolerance) / std::log(primary_max_modulus));
+  return int(std::min(needed, double(options.max_transient_periods)));
+}
+
+Attractor classify_motion(const core::BounceEngine& engine, core::BeadState& state, const Orbit& primary,
+                          int transient_periods, const BasinOptions& options) {
+  const double v_scale = basin_velocity_scale(engine.params(), primary.gamma);
+  const double tol = options.match_tolerance;
+  const double primary_phase = std::remainder(primary.phi1, kTwoPi);
+  const core::RunSummary transient = engine.run(state, transient_periods);
+  Attractor verdict = Attractor::Undetermined;
+  if (transient.status == core::RunStatus::RidingForever) {
+    verdict = Attractor::Riding;
+  } else if (transient.status == core::RunStatus::Completed) {
+    core::RunSummary rec;
+    const auto events = engine.events(state, options.record_periods, &rec);
+    std::vector<Impact> bottom;
+    int top = 0;
+    bool riding = rec.status == core::RunStatus::RidingForever;
+    for (const auto& ev : events) {
+      if (ev.kind != core::EventKind::Impact) riding = true;
+      else if (ev.plate == core::Plate::Bottom) bottom.push_back({ev.time.periods(), ev.phase(), ev.v_before});
+      else ++top;
+    }
+    auto same = [&](const Impact& a, const Impact& b) {
+      return circular_distance(a.phase, b.phase) < tol && std::abs(a.v - b.v) < tol * v_scale;
+    };
+    if (riding) {
+      verdict = Attractor::Riding;
+    } else if (!bottom.empty()) {
+      // The shortest n such that the bottom-impact sequence repeats after n impacts
+      // spanning a whole number of periods.
+      int period = 0;
+      for (int n = 1; n <= options.max_period && period == 0; ++n) {
+        if (int(bottom.size()) < 2 * n) break;
+        bool repeats = true;
+        for (std::size_t k = 0; k + n < bottom.size() && repeats; ++k)
+          repeats = same(bottom[k], bottom[k + n]);
+        if (repeats) period = n;
+      }
+      const bool one_each = int(bottom.size()) >= options.record_periods - 1 && int(bottom.size()) <= options.record_periods + 1 &&
+                            std::abs(top - int(bottom.size())) <= 1;
+      if (period == 1 && one_each) {
+        const bool is_primary = circular_distance(bottom.back().phase, primary_phase) < tol &&
+                                std::abs(bottom.back().v - primary.V) < tol * v_scale;
+        verdict = is_primary ? Attractor::Primary : Attractor::OtherPeriodOne;
+      } else if (period >= 1) {
+        verdict = Attractor::PeriodN;
+      }
+    }
+  }
+  return verdict;
+}
+
 BasinResult sample_basin(const OrbitParams& params, const Orbit& primary, double primary_max_modulus,
                          const BasinOptions& options) {
   options.validate();
   const core::BounceEngine engine(params.at(primary.gamma));
   const auto& plates = engine.plates();
-  const double v_scale = std::max(primary.gamma * params.omega(), std::sqrt(params.gravity * params.room));
-  const double tol = options.match_tolerance;
+  const double v_scale = basin_velocity_scale(engine.params(), primary.gamma);
 
   BasinResult result;
   result.gamma = primary.gamma;
-  // Long enough for the slowest linear transient to fall below the tolerance (x 3 for the
-  // nonlinear approach), within the configured bounds.
-  double needed = options.min_transient_periods;
-  if (primary_max_modulus > 0.0 && primary_max_modulus < 1.0)
-    needed = std::max(needed, 3.0 * std::log(tol) / std::log(primary_max_modulus));
-  result.transient_periods = int(std::min(needed, double(options.max_transient_periods)));
+  result.transient_periods = basin_transient_periods(primary_max_modulus, options);
 
   std::mt19937_64 rng(options.seed);
-  const double primary_phase = std::remainder(primary.phi1, kTwoPi);
 
   for (int i = 0; i < options.velocity_samples; ++i)
     for (int j = 0; j < options.phase_samples; ++j) {
@@ -96,48 +153,7 @@ BasinResult sample_basin(const OrbitParams& params, const Orbit& primary, double
       const double leaving = (1.0 + params.restitution) * u - params.restitution * incoming;
       core::BeadState state =
           engine.flying(plates.contact_height(core::Plate::Bottom, phase), leaving, start);
-      const core::RunSummary transient = engine.run(state, result.transient_periods);
-      Attractor verdict = Attractor::Undetermined;
-      if (transient.status == core::RunStatus::RidingForever) {
-        verdict = Attractor::Riding;
-      } else if (transient.status == core::RunStatus::Completed) {
-        core::RunSummary rec;
-        const auto events = engine.events(state, options.record_periods, &rec);
-        std::vector<Impact> bottom;
-        int top = 0;
-        bool riding = rec.status == core::RunStatus::RidingForever;
-        for (const auto& ev : events) {
-          if (ev.kind != core::EventKind::Impact) riding = true;
-          else if (ev.plate == core::Plate::Bottom) bottom.push_back({ev.time.periods(), ev.phase(), ev.v_before});
-          else ++top;
-        }
-        auto same = [&](const Impact& a, const Impact& b) {
-          return circular_distance(a.phase, b.phase) < tol && std::abs(a.v - b.v) < tol * v_scale;
-        };
-        if (riding) {
-          verdict = Attractor::Riding;
-        } else if (!bottom.empty()) {
-          // The shortest n such that the bottom-impact sequence repeats after n impacts
-          // spanning a whole number of periods.
-          int period = 0;
-          for (int n = 1; n <= options.max_period && period == 0; ++n) {
-            if (int(bottom.size()) < 2 * n) break;
-            bool repeats = true;
-            for (std::size_t k = 0; k + n < bottom.size() && repeats; ++k)
-              repeats = same(bottom[k], bottom[k + n]);
-            if (repeats) period = n;
-          }
-          const bool one_each = int(bottom.size()) >= options.record_periods - 1 && int(bottom.size()) <= options.record_periods + 1 &&
-                                std::abs(top - int(bottom.size())) <= 1;
-          if (period == 1 && one_each) {
-            const bool is_primary = circular_distance(bottom.back().phase, primary_phase) < tol &&
-                                    std::abs(bottom.back().v - primary.V) < tol * v_scale;
-            verdict = is_primary ? Attractor::Primary : Attractor::OtherPeriodOne;
-          } else if (period >= 1) {
-            verdict = Attractor::PeriodN;
-          }
-        }
-      }
+      const Attractor verdict = classify_motion(engine, state, primary, result.transient_periods, options);
       ++result.counts[verdict];
       ++result.samples;
     }
@@ -148,7 +164,8 @@ std::string AttractorWindow::report() const {
   std::ostringstream out;
   out.precision(6);
   if (intervals.empty()) out << "  unique attractor: none found\n";
-  out << "  (probed every " << probe_step << " in Gamma: holes narrower than that may be missed)\n";
+  out << "  (probed every " << probe_step
+      << " in Gamma: holes narrower than that may be missed, and so may unique islands between holes)\n";
   for (const auto& iv : intervals)
     out << "  unique attractor: " << iv.low << " < Gamma < " << iv.high << " (+-" << iv.resolution
         << "); below: " << iv.low_reason << "; above: " << iv.high_reason << "\n";

@@ -5,6 +5,7 @@ endif()
 
 syncseg_add_test(tools_scene_test SOURCES tools_scene_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_csv_test SOURCES tools_csv_test.cpp LIBS syncseg_tools)
+syncseg_add_test(tools_accuracy_test SOURCES tools_accuracy_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_output_test SOURCES tools_output_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_file_test SOURCES tools_file_test.cpp LIBS syncseg_tools)
 syncseg_add_test(tools_jobs_test SOURCES tools_jobs_test.cpp LIBS syncseg_tools)

@@ -23,5 +23,6 @@ int main(int argc, char** argv) {
   register_simulate(app, invocation);
   register_phase_diagram(app, invocation);
   register_bench(app, invocation);
+  register_report(app, invocation);
   return run_app(app, argc, argv);
 }

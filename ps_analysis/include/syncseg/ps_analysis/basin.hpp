@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "syncseg/core/bounce_engine.hpp"
 #include "syncseg/ps_analysis/orbit_equations.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
 
@@ -50,6 +51,17 @@ struct BasinResult {
   std::string report() const;
 };
 
+/// The transient run before classifying, in periods: long enough for the primary orbit's
+/// slowest linear transient, |λ|max^n, to fall below the match tolerance (x 3 for the
+/// nonlinear approach), within [min_transient_periods, max_transient_periods].
+int basin_transient_periods(double primary_max_modulus, const BasinOptions& options);
+
+/// Where the bead in `state` ends: run it `transient_periods`, then classify the next
+/// `record_periods` (state is advanced). What sample_basin does for each of its starts;
+/// public for censuses with other distributions of initial conditions.
+Attractor classify_motion(const core::BounceEngine& engine, core::BeadState& state, const Orbit& primary,
+                          int transient_periods, const BasinOptions& options);
+
 /// Sample the basin at Γ, given the primary orbit there (from the window scan).
 BasinResult sample_basin(const OrbitParams& params, const Orbit& primary, double primary_max_modulus,
                          const BasinOptions& options = {});
@@ -63,7 +75,7 @@ struct AttractorInterval {
 struct AttractorWindow {
   std::vector<AttractorInterval> intervals;
   int basin_checks = 0;
-  double probe_step = 0.0;  ///< holes narrower than this may be missed
+  double probe_step = 0.0;  ///< holes (and unique islands between holes) narrower than this may be missed
   std::string report() const;
 };
 

@@ -302,7 +302,7 @@ void print_tables(const BenchFlags& flags, const std::vector<BenchRow>& contact,
   for (const auto& r : engine)
     fmt::print("{:<37} {:>12.3e} {:>12.3e} {:>9} {:>9} {:>11} {:>11}  {}\n", r.name, r.rate, r.events_rate, r.impacts,
                r.accumulations, sci(r.max_bracket), sci(r.max_gap), r.status);
-  fmt::print("(max bracket: largest contact-time bracket of the run, periods; max |gap|: largest distance between the "
+  fmt::print("(max bracket: largest contact-time error bound of the run (Contact::time_error), periods; max |gap|: largest distance between the "
              "incoming flight and the plate at a reported impact, bead diameters)\n");
 }
 

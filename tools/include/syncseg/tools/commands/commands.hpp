@@ -42,4 +42,9 @@ void register_bench_ps(CLI::App& bench, const Invocation& invocation);
 /// `syncseg bench edmd`: events/s and collisions/s of the event-driven simulator against N.
 void register_bench_edmd(CLI::App& bench, const Invocation& invocation);
 
+/// `syncseg report <what>`: the group of reports (commands/report/).
+void register_report(CLI::App& app, const Invocation& invocation);
+/// `syncseg report accuracy`: work-precision diagrams of core and ps_analysis (commands/report/accuracy*.cpp).
+void register_report_accuracy(CLI::App& report, const Invocation& invocation);
+
 }  // namespace syncseg::tools
