@@ -21,6 +21,12 @@ constexpr double kContactTightest = 1e-14;
 // Each tolerance decade swept must cut the median error by at least this factor (a solver
 // that ignored its tolerance would not; Newton's squaring usually overshoots it by far).
 constexpr double kPerStepReduction = 10.0;
+// Engine impact times at the default tolerance, periods: a few ulps of the period-1 orbit's
+// contact times, which do not accumulate on a stable orbit.
+constexpr double kEngineTightest = 1e-14;
+// An impact's error is its own bracket (<= the tolerance) plus rounding; 2x for the
+// late end of the bracket against a root near its early end.
+constexpr double kToleranceSlack = 2.0;
 // Orbit quantities in double from 50-digit roots: phase and relative velocity a few
 // hundred ulps (the family parameter is bracketed to 1e-15 T and ω is rounded).
 constexpr double kOrbitTightest = 1e-12;
@@ -136,4 +142,28 @@ TEST_CASE("report accuracy: census at A, f = 50 separates a fragile second motio
   const CensusPoint fragile = census_point(0.064, StartDistribution::Gap, 3 * kStarts, 5, true);
   REQUIRE(fragile.off_primary > 0);
   REQUIRE(fragile.fragile * 10 >= fragile.off_primary * 9);  // nearly all (180/180 of 1000 measured)
+}
+
+TEST_CASE("report accuracy: engine impact times follow the contact tolerance over a long period-1 run") {
+  // A at Γ = 0.1 locks onto its stable period-1 orbit, so errors do not grow along the run:
+  // each impact's error is its own contact's, at most the tolerance (plus rounding).
+  core::BeadPlateParams a;
+  a.drive.amplitude = 0.1;
+  a.drive.frequency = 50.0;
+  a.room = 0.5;
+  a.restitution = 0.5;
+  constexpr int kImpacts = 2000;
+  const auto reference = reference_impacts(a, 0.25, 10.0, kImpacts);
+  REQUIRE(reference.size() == std::size_t(kImpacts));
+  core::ContactOptions loose, tight;
+  loose.time_tolerance = 1e-6;
+  const EngineErrors l = engine_errors(a, 0.25, 10.0, reference, loose);
+  const EngineErrors t = engine_errors(a, 0.25, 10.0, reference, tight);
+  REQUIRE(l.impacts == kImpacts);
+  REQUIRE(t.impacts == kImpacts);
+  const double loose_max = *std::max_element(l.errors.begin(), l.errors.end());
+  const double tight_max = *std::max_element(t.errors.begin(), t.errors.end());
+  REQUIRE(loose_max <= loose.time_tolerance * kToleranceSlack);
+  REQUIRE(tight_max < kEngineTightest);
+  REQUIRE(tight_max * kPerStepReduction < loose_max);
 }

@@ -34,6 +34,7 @@ struct Section {
 const std::vector<Section>& sections() {
   static const std::vector<Section> all = {
       {"core_contact", run_core_contact, "first-contact time error against time per solve, over the tolerance"},
+      {"core_engine", run_core_engine, "the one-bead engine's impact times over a long run, over the contact tolerance"},
       {"ps_orbit", run_ps_orbit, "orbit (phi1, V, multipliers) error against time, over the orbit solver's tolerance"},
       {"ps_window", run_ps_window, "window ends against time, over the window search's tolerance; and brute force"},
       {"ps_jacobian", run_ps_jacobian, "analytic D against central finite differences over the step"},

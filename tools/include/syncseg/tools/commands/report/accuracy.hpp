@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "syncseg/core/contact.hpp"
+#include "syncseg/core/plates.hpp"
 #include "syncseg/core/params.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
 #include "syncseg/ps_analysis/windows.hpp"
@@ -99,6 +100,28 @@ struct ContactErrors {
 ContactErrors contact_errors(const std::vector<ContactCase>& cases, double tolerance);
 
 SectionSummary run_core_contact(const AccuracyOptions& options, OutputBatch& batch);
+
+// ---- core_engine --------------------------------------------------------------------
+
+/// The one-bead engine's impact times against a long-double one-bead simulation (written
+/// from the physics, no shared code), impact by impact from the same start at t = 0.
+struct EngineErrors {
+  std::vector<double> errors;  ///< |t_k - t_ref,k| in periods, k = 1..impacts
+  int impacts = 0;             ///< compared
+  bool chattered = false;      ///< stopped: the engine summed a chattering sequence (the reference does not)
+  bool diverged = false;       ///< stopped: the two met different plates (chaotic separation)
+};
+struct ReferenceImpact {
+  core::Plate plate = core::Plate::Bottom;
+  long double periods = 0;  ///< absolute time, periods
+};
+/// The first `count` impacts of a bead flying from (z0, v0) at t = 0, in long double (fewer
+/// if the reference finds no contact within 64 periods).
+std::vector<ReferenceImpact> reference_impacts(const core::BeadPlateParams& params, double z0, double v0, int count);
+EngineErrors engine_errors(const core::BeadPlateParams& params, double z0, double v0,
+                           const std::vector<ReferenceImpact>& reference, const core::ContactOptions& contact);
+
+SectionSummary run_core_engine(const AccuracyOptions& options, OutputBatch& batch);
 
 // ---- ps_orbit, ps_window, ps_jacobian (accuracy_ps.cpp) ------------------------------
 
