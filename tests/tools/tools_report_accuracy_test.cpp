@@ -165,15 +165,23 @@ TEST_CASE("report accuracy end to end: bad input exits 2 writing nothing, a sect
   const auto bad = ws.run("report accuracy --section nonsense --out o");
   CHECK(bad.status == 2);
   CHECK(bad.err.find("--section") != std::string::npos);
-  CHECK(bad.err.find("allowed edmd_energy, edmd_one_bead, statistics") != std::string::npos);
+  CHECK(bad.err.find("allowed core_contact, core_engine, ps_orbit, ps_window, ps_jacobian, attractor, edmd_energy, "
+                     "edmd_one_bead, statistics") != std::string::npos);
   CHECK(syncseg_test::lines_of(bad.err).size() == 1);
   CHECK(!std::filesystem::exists(ws.dir() / "o"));
   CHECK(ws.run("report accuracy --jobs -1 --out o").status == 2);
   CHECK(!std::filesystem::exists(ws.dir() / "o"));
+  // --quick is the group's flag for stability's short form; accuracy has none and says so.
+  const auto quick = ws.run("report accuracy --quick --section edmd_one_bead --out o");
+  CHECK(quick.status == 2);
+  CHECK(quick.err.find("--quick") != std::string::npos);
+  CHECK(!std::filesystem::exists(ws.dir() / "o"));
 
-  const auto good = ws.run("report accuracy --section edmd_one_bead --no-figures -q --out o");
+  // The group's flags before the report's name (-q) and after it (--out), as for stability.
+  const auto good = ws.run("report -q accuracy --section edmd_one_bead --no-figures --out o");
   REQUIRE(good.status == 0);
   CHECK(good.out.find("--full would take about") != std::string::npos);
+  CHECK(good.err.empty());  // -q: no progress lines
   const std::string csv = syncseg_test::read_all(ws.dir() / "o" / "edmd_one_bead_work_precision.csv");
   CHECK(syncseg_test::data_rows(csv).size() == 1 + 3 * 5);  // the column row, 3 drives x 5 tc
   CHECK(!std::filesystem::exists(ws.dir() / "o" / "edmd_one_bead_work_precision.png"));

@@ -15,7 +15,7 @@ void register_report(CLI::App& app, const Invocation& invocation) {
   report->add_flag("--quick", flags->quick, "leave out the slowest default cases")->excludes(full);
   report->add_flag("-q,--quiet", flags->quiet, "no progress on stderr");
   register_report_stability(*report, invocation, flags);
-  register_report_accuracy(*report, invocation);
+  register_report_accuracy(*report, invocation, flags);
 }
 
 }  // namespace syncseg::tools

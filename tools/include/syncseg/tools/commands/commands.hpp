@@ -51,7 +51,5 @@ void register_bench_sweep(CLI::App& bench, const Invocation& invocation);
 
 /// `syncseg report <what>`: reports on the toolkit itself (commands/report/).
 void register_report(CLI::App& app, const Invocation& invocation);
-/// `syncseg report accuracy`: work-precision diagrams, error against run time, per section.
-void register_report_accuracy(CLI::App& report, const Invocation& invocation);
 
 }  // namespace syncseg::tools

@@ -6,6 +6,7 @@
 // Shared here: the options, the row of a diagram, how a section writes it, and the
 // timing rule (medians of blocks of at least ~10 ms of steady_clock time).
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -24,6 +25,7 @@ struct AccuracyOptions {
   std::int64_t jobs = 0;        ///< threads for sections that run independent jobs (0: one per core)
   std::filesystem::path gnuplot;  ///< empty: no PNGs, CSVs only
   bool keep_script = false;     ///< also stage each figure's gnuplot script
+  std::uint64_t seed = 1;       ///< of every sampled case (contact flights, census starts)
   const Invocation* invocation = nullptr;  ///< for output headers; may be null (tests)
   /// Throws InputError naming the field, its value and the allowed range.
   void validate() const;
@@ -75,10 +77,41 @@ void write_work_precision(OutputBatch& batch, const AccuracyOptions& options, co
 /// `min_block` seconds (steady_clock), and the block's time is divided by the calls.
 double seconds_per_call(const std::function<void()>& call, double min_block = 0.01);
 
+/// Blocks timed per setting by median_seconds_per_call: their median is the row's time.
+constexpr int kTimingRepeats = 5;
+
+/// The median of `repeats` calls of seconds_per_call(call): one slow block (another process
+/// on the core) does not move it.
+double median_seconds_per_call(const std::function<void()>& call, int repeats = kTimingRepeats);
+
 /// Median of the values (NaN when empty); the mean of the two middle ones for an even count.
 double median_of(std::vector<double> values);
 
-/// The sections of `report accuracy` this file's helpers write (edmd's and the statistics).
+/// The largest of the values (0 when empty).
+double max_of(const std::vector<double>& values);
+
+/// A row measured against a reference, with no quantity of its own (value and
+/// events_per_second NaN) and the numeric setting as its label (format_number).
+WorkPrecisionRow error_row(std::string method, double setting, std::int64_t repeats, double seconds,
+                           double error_median, double error_max, std::string reference);
+
+/// section_metadata plus the error's description and the timing rule of median_seconds_per_call.
+Metadata timed_section_metadata(const AccuracyOptions& options, const std::string& section,
+                                const std::string& error_label);
+
+/// Closes a section's summary: its wall time since `start`, and its --full form's estimate as
+/// that time times `full_work_ratio` (the --full form's work over this run's; 1 under --full).
+void finish_summary(SectionSummary& summary, const AccuracyOptions& options,
+                    std::chrono::steady_clock::time_point start, double full_work_ratio);
+
+/// The sections of `report accuracy`, in the report's order; the measurements behind them are
+/// in accuracy_core.hpp, accuracy_ps.hpp, accuracy_attractor.hpp and accuracy_edmd.hpp.
+SectionSummary run_core_contact(const AccuracyOptions& options, OutputBatch& batch);
+SectionSummary run_core_engine(const AccuracyOptions& options, OutputBatch& batch);
+SectionSummary run_ps_orbit(const AccuracyOptions& options, OutputBatch& batch);
+SectionSummary run_ps_window(const AccuracyOptions& options, OutputBatch& batch);
+SectionSummary run_ps_jacobian(const AccuracyOptions& options, OutputBatch& batch);
+SectionSummary run_attractor(const AccuracyOptions& options, OutputBatch& batch);
 SectionSummary run_edmd_energy(const AccuracyOptions& options, OutputBatch& batch);
 SectionSummary run_edmd_one_bead(const AccuracyOptions& options, OutputBatch& batch);
 SectionSummary run_statistics(const AccuracyOptions& options, OutputBatch& batch);

@@ -22,4 +22,9 @@ struct ReportFlags {
 /// `syncseg report stability`: the stiff and extreme cases (tools/report/stability_cases.hpp).
 void register_report_stability(CLI::App& report, const Invocation& invocation, std::shared_ptr<const ReportFlags> flags);
 
+/// `syncseg report accuracy`: work-precision diagrams, error against run time, per section
+/// (commands/report/accuracy*.cpp); --out, --full and -q from `flags`, its own --section,
+/// --jobs, --no-figures and --keep-script.
+void register_report_accuracy(CLI::App& report, const Invocation& invocation, std::shared_ptr<const ReportFlags> flags);
+
 }  // namespace syncseg::tools
