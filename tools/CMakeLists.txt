@@ -102,6 +102,9 @@ add_library(syncseg_tools STATIC
   src/commands/report/report.cpp
   src/commands/report/accuracy.cpp
   src/commands/report/accuracy_common.cpp
+  src/commands/report/accuracy_core.cpp
+  src/commands/report/accuracy_ps.cpp
+  src/commands/report/accuracy_attractor.cpp
   src/commands/report/accuracy_edmd.cpp
   src/commands/report/accuracy_statistics.cpp
   src/commands/bench/python.cpp

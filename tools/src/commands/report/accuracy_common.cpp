@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -52,6 +53,46 @@ double seconds_per_call(const std::function<void()>& call, double min_block) {
     elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
   } while (elapsed < min_block);
   return elapsed / double(calls);
+}
+
+double median_seconds_per_call(const std::function<void()>& call, int repeats) {
+  std::vector<double> blocks;
+  for (int r = 0; r < repeats; ++r) blocks.push_back(seconds_per_call(call));
+  return median_of(blocks);
+}
+
+double max_of(const std::vector<double>& values) {
+  return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+}
+
+WorkPrecisionRow error_row(std::string method, double setting, std::int64_t repeats, double seconds,
+                           double error_median, double error_max, std::string reference) {
+  WorkPrecisionRow r;
+  r.method = std::move(method);
+  r.setting = format_number(setting);
+  r.repeats = repeats;
+  r.seconds = seconds;
+  r.error_median = error_median;
+  r.error_max = error_max;
+  r.reference = std::move(reference);
+  r.value = r.events_per_second = std::numeric_limits<double>::quiet_NaN();
+  return r;
+}
+
+Metadata timed_section_metadata(const AccuracyOptions& options, const std::string& section,
+                                const std::string& error_label) {
+  Metadata m = section_metadata(options, section);
+  m.push_back({"error", error_label, ""});
+  m.push_back({"timing", fmt::format("median of {} blocks, each >= 0.01 s of calls, std::chrono::steady_clock",
+                                     kTimingRepeats), "rows of repeats 1: one timed run"});
+  m.push_back({"mode", options.full ? "full" : "default", ""});
+  return m;
+}
+
+void finish_summary(SectionSummary& summary, const AccuracyOptions& options,
+                    std::chrono::steady_clock::time_point start, double full_work_ratio) {
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.full_seconds_estimate = options.full ? summary.seconds : summary.seconds * full_work_ratio;
 }
 
 double median_of(std::vector<double> values) {
