@@ -52,6 +52,14 @@ add_dependencies(tools_phase_diagram_test syncseg)
 syncseg_add_test(tools_phase_diagram_records_test SOURCES tools_phase_diagram_records_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_records_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_records_test syncseg)
+
+syncseg_add_test(tools_phase_diagram_axes_test SOURCES tools_phase_diagram_axes_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_phase_diagram_axes_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_phase_diagram_axes_test syncseg)
+
+syncseg_add_test(tools_phase_diagram_regression_test SOURCES tools_phase_diagram_regression_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_phase_diagram_regression_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_phase_diagram_regression_test syncseg)
 # phase-diagram beyond one process: MPI ranks (skipped, exit 77, without mpirun or MPI), shards and merge.
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/distributed_build.hpp
      CONTENT "#pragma once\n#define SYNCSEG_BUILT_WITH_MPI $<BOOL:${SYNCSEG_MPI}>\n")

@@ -1,10 +1,10 @@
 // `syncseg phase-diagram <scene> [--resume] [--jobs N]`: the paper's Fig. 7 by simulation.
 // The many-bead bilayer (edmd::Simulation) is run at every point (f, Γ) of a grid, `runs`
-// seeds each, and each run's segregated/mixed verdict (edmd::SegregationObserver against
+// seeds each, for every bilayer of the grid's optional axes of area fraction and gap H, and each run's segregated/mixed verdict (edmd::SegregationObserver against
 // random relabellings) is taken at its end. A point's verdict over its seeds is segregated,
 // mixed or undecided (prediction.hpp's point_verdict). The verdicts are set against the
-// predicted regions (ps::window_map) at three levels (stable, unique period-1, closed
-// forms) by two rules (prediction.hpp): the strict rule (every species in PS: segregated,
+// predicted regions (ps::window_map, one per H) at four levels (stable, unique period-1,
+// unique attractor, closed forms) by two rules (prediction.hpp): the strict rule (every species in PS: segregated,
 // none: mixed, some: open) and the paper's (also segregated in the gray band, where some
 // species are past their window's top and the others in PS). Outputs: phase_diagram.csv (a
 // row per point), phase_diagram_runs.csv (a row per run), phase_diagram_history.csv (with
@@ -14,7 +14,7 @@
 // The runs are independent: `--jobs` runs them on several threads, and the results do
 // not depend on it (run k of every point uses seed system.seed + k). As runs finish the
 // sweep's checkpoint is rewritten (atomically, at most every 2 s, and at the end); it
-// holds the finished runs keyed by (f, Γ, k), so `--resume` after a kill, or after the
+// holds the finished runs keyed by (f, Γ, φ, H, k), so `--resume` after a kill, or after the
 // grid or the run count was changed, runs only what it does not hold. SIGTERM, SIGINT or
 // SIGHUP abandon the runs under way, checkpoint the finished ones and exit 75.
 //
@@ -102,6 +102,13 @@ std::shared_ptr<const TableSpec> phase_diagram_schema(const std::vector<std::str
                           "plate frequencies f (sorted, duplicates dropped)"),
           number_list_key("amplitudes", kDefaultAmplitudes, Range::at_least(0), "bead diameters",
                           "plate amplitudes Gamma (sorted, duplicates dropped)"),
+          number_list_key("area_fractions", {}, Range::open(0, 1), "",
+                          "bead area fractions phi (unset: the system's own): beads = round(phi 4 L^2 / pi), shared "
+                          "among the species as system.beads is; the axis holds the area fraction of the rounded "
+                          "count (sorted, duplicates dropped)"),
+          number_list_key("gaps", {}, Range::greater_than(0), "bead diameters",
+                          "gaps H (unset: system.H), each as system.H; the prediction is searched at each "
+                          "(sorted, duplicates dropped)"),
       });
   TableSpec time_scales = table_spec(
       "time_scales",
@@ -141,7 +148,12 @@ std::shared_ptr<const TableSpec> phase_diagram_schema(const std::vector<std::str
   auto at = std::find_if(root.tables.begin(), root.tables.end(), [](const TableSpec& t) { return t.name == "verdict"; });
   at = root.tables.insert(at + 1, grid);
   at = root.tables.insert(at + 1, time_scales);
-  root.tables.insert(at + 1, window);
+  at = root.tables.insert(at + 1, window);
+  // Off by default: seconds a species x frequency, where a sweep's other prediction is ~1 s.
+  TableSpec attractor = ps_attractor_table(false);
+  attractor.help = "the unique-attractor level of the prediction, per species at each grid frequency and gap "
+                   "(ps::unique_attractor_window, as `syncseg window`): " + attractor.help;
+  root.tables.insert(at + 1, attractor);
   return std::make_shared<const TableSpec>(std::move(root));
 }
 
@@ -157,10 +169,20 @@ struct PhaseFlags {
 
 // ---- the sweep's tasks and their results -----------------------------------------------
 
+// A run's key: (f, Γ, area fraction, H, run).
+using RunKey = std::tuple<double, double, double, double, std::uint32_t>;
+
+// The area fraction of a bilayer's beads, N π / 4 / L² (the runs' records hold it so: a
+// grid's default axis value must be this, bit for bit, to find the records of a checkpoint).
+double area_fraction_of(const edmd::SystemParams& p) {
+  return double(p.total()) * std::numbers::pi / 4.0 / (p.box * p.box);
+}
+
 struct Task {
   double frequency = 0.0, amplitude = 0.0;
+  double area_fraction = 0.0, room = 0.0;  ///< the bilayer (a Slice of the grid)
   std::uint32_t run = 0;  ///< 0-based; seed = system.seed + run
-  auto key() const { return std::make_tuple(frequency, amplitude, run); }
+  RunKey key() const { return {frequency, amplitude, area_fraction, room, run}; }
 };
 
 // A task as sent to an MPI rank.
@@ -168,6 +190,8 @@ std::string task_payload(const Task& t) {
   BinaryWriter w;
   w.put(t.frequency);
   w.put(t.amplitude);
+  w.put(t.area_fraction);
+  w.put(t.room);
   w.put(t.run);
   return w.take();
 }
@@ -177,6 +201,8 @@ Task task_of(const std::string& payload) {
   Task t;
   t.frequency = in.get<double>();
   t.amplitude = in.get<double>();
+  t.area_fraction = in.get<double>();
+  t.room = in.get<double>();
   t.run = in.get<std::uint32_t>();
   if (!in.done()) throw std::runtime_error("MPI: a corrupt task");
   return t;
@@ -185,12 +211,15 @@ Task task_of(const std::string& payload) {
 // A run's expected cost, to hand out the long runs first (only the order depends on it):
 // events grow with f (impacts per period) and with the layer's agitation Γω²/g. Fitted to
 // the events of 12 runs (60 beads to t = 0.5, f = 20 .. 200 x Γ = 0.05 .. 0.3; README,
-// "Sweeps on many machines"): events ∝ f^0.22 (1 + Γω²/g)^0.32, each run within 1.32x.
+// "Sweeps on many machines"): events ∝ f^0.22 (1 + Γω²/g)^0.32, each run within 1.32x;
+// and in proportion to the beads (relative to the scene's, so a grid without an area-fraction
+// axis has the costs, and so the order and the shards, it had before the axis).
 constexpr double kFrequencyExponent = 0.22, kAgitationExponent = 0.32;
-double expected_cost(const Task& t, double gravity) {
+double expected_cost(const Task& t, const edmd::SystemParams& system) {
   const double omega = 2.0 * std::numbers::pi * t.frequency;
-  const double agitation = gravity > 0.0 ? t.amplitude * omega * omega / gravity : 0.0;
-  return std::pow(t.frequency, kFrequencyExponent) * std::pow(1.0 + agitation, kAgitationExponent);
+  const double agitation = system.gravity > 0.0 ? t.amplitude * omega * omega / system.gravity : 0.0;
+  const double beads = t.area_fraction / area_fraction_of(system);
+  return std::pow(t.frequency, kFrequencyExponent) * std::pow(1.0 + agitation, kAgitationExponent) * beads;
 }
 
 struct RunResult {
@@ -211,7 +240,9 @@ struct RunResult {
   std::vector<double> history_time, history_ratio;
   std::vector<std::uint8_t> history_segregated;
   std::vector<edmd::SpeciesTimeScales> time_scales;  ///< per species, with [time_scales]
-  auto key() const { return std::make_tuple(frequency, amplitude, run); }
+  /// By the record's own bilayer: the runs of a checkpoint written before the grid had these
+  /// axes are found at the grid's default ones (the system's own).
+  RunKey key() const { return {frequency, amplitude, area_fraction, room, run}; }
 };
 
 void put_result(BinaryWriter& w, const RunResult& r) {
@@ -290,15 +321,15 @@ std::string run_fingerprint(const SimulateScene& scene) {
   for (const auto& line : split(scene.fingerprint, '\n')) {
     if (line.empty()) continue;
     const std::string key = line.substr(0, line.find(" = "));
-    if (key.rfind("grid.", 0) == 0 || key.rfind("window.", 0) == 0 || key.rfind("observe.", 0) == 0 ||
-        key == "run.runs")
+    if (key.rfind("grid.", 0) == 0 || key.rfind("window.", 0) == 0 || key.rfind("attractor.", 0) == 0 ||
+        key.rfind("observe.", 0) == 0 || key == "run.runs")
       continue;
     out += line + "\n";
   }
   return out;
 }
 
-using Results = std::map<std::tuple<double, double, std::uint32_t>, RunResult>;  // by (f, Γ, run)
+using Results = std::map<RunKey, RunResult>;
 
 std::string checkpoint_payload(const std::string& fingerprint, const Results& results) {
   BinaryWriter w;
@@ -342,8 +373,23 @@ Results restore(const std::string& fingerprint, const std::string& payload, cons
 // time done since its last call (for the progress line); nothing when `stopping` was raised
 // before the end (abandoned). Pure of I/O: safe on any thread.
 // What every run of a sweep shares besides its bilayer.
+// A bilayer of the grid: an area fraction and a gap (the axes beyond f and Γ).
+struct Slice {
+  double area_fraction = 0.0, room = 0.0;
+  std::size_t gap = 0;  ///< its H's index in Sweep::gaps (and its window map's)
+  edmd::SystemParams system;  ///< the scene's bilayer with these beads and this H
+};
+
+const Slice& slice_of(const std::vector<Slice>& slices, double area_fraction, double room) {
+  for (const auto& s : slices)
+    if (s.area_fraction == area_fraction && s.room == room) return s;
+  throw std::logic_error(fmt::format("phase-diagram: no bilayer of the grid at area fraction {}, H = {}",
+                                     format_number(area_fraction), format_number(room)));
+}
+
 struct RunSetup {
   const SimulateScene& scene;
+  const std::vector<Slice>& slices;
   const edmd::SegregationOptions& verdict;
   std::optional<edmd::TimeScaleOptions> time_scales;  ///< [time_scales]: measured when set
   double early_stop_hold = 0.0;                       ///< run.early_stop_hold (0: off)
@@ -361,7 +407,7 @@ std::optional<RunResult> run_task(const RunSetup& setup, const Task& task, const
                                   const JobContext& stopping) {
   const SimulateScene& scene = setup.scene;
   const auto t0 = Clock::now();
-  edmd::SystemParams p = scene.system;
+  edmd::SystemParams p = slice_of(setup.slices, task.area_fraction, task.room).system;
   p.drive.amplitude = task.amplitude;
   p.drive.frequency = task.frequency;
   p.seed += task.run;
@@ -375,12 +421,15 @@ std::optional<RunResult> run_task(const RunSetup& setup, const Task& task, const
   r.amplitude = task.amplitude;
   r.run = task.run;
   r.seed = p.seed;
-  r.area_fraction = double(p.total()) * std::numbers::pi / 4.0 / (p.box * p.box);
+  r.area_fraction = area_fraction_of(p);
   r.room = p.room;
   r.program = program_version();
   const auto where = [&] {
-    return fmt::format("f = {}, Γ = {}, run {} (seed {})", format_number(task.frequency), format_number(task.amplitude),
-                       task.run + 1, p.seed);
+    const std::string bilayer = setup.slices.size() > 1 ? fmt::format(", φ = {}, H = {}", format_number(task.area_fraction),
+                                                                       format_number(task.room))
+                                                        : "";
+    return fmt::format("f = {}, Γ = {}{}, run {} (seed {})", format_number(task.frequency),
+                       format_number(task.amplitude), bilayer, task.run + 1, p.seed);
   };
   auto check = [&] {
     const edmd::InvariantReport report = sim.check_invariants(scene.invariant_tolerance);
@@ -490,6 +539,7 @@ std::string region_code(ps::Region r, const std::vector<std::string>& species) {
 
 // A point's prediction at one level.
 struct LevelPrediction {
+  bool computed = true;  ///< false: the attractor level with [attractor] enabled = false
   ps::Region region = ps::Region::None;
   Expected paper = Expected::Mixed, strict = Expected::Open;
   double boundary_distance = core::kInf;  ///< in Γ, to the nearest window end of any species
@@ -509,13 +559,14 @@ constexpr double kNearBoundary = 0.01;
 
 struct Point {
   double frequency = 0.0, amplitude = 0.0, accel_over_g = 0.0;
+  double area_fraction = 0.0, room = 0.0;  ///< the bilayer (Slice)
   std::vector<const RunResult*> runs;
   int segregated_runs = 0;
   double ratio_mean = 0.0, ratio_error = kNaN, p_min = 1.0, p_max = 0.0;
   SeedInterval ratio;                       ///< S/S_relabelled over the runs, 95% Student t
   PointVerdict decided = PointVerdict::Undecided;
   double held_since = kNaN;                 ///< the latest of the runs' history_held_since
-  std::array<LevelPrediction, 3> levels;    ///< by kPredictionLevels
+  std::array<LevelPrediction, std::size(kPredictionLevels)> levels;  ///< by PredictionLevel
   std::vector<SpeciesTimes> times;          ///< per species
   ps::Region region = ps::Region::None;     ///< unique period-1 level
   const LevelPrediction& at(PredictionLevel l) const { return levels[std::size_t(l)]; }
@@ -537,31 +588,49 @@ std::vector<double> enskog_free_times(const RunResult& r, const edmd::SystemPara
   return out;
 }
 
+// The prediction at one gap H: the window map (at the grid's frequencies and the figure's)
+// and, at the grid's frequencies, each species' unique-attractor level.
+struct GapPrediction {
+  double room = 0.0;
+  ps::WindowMap map;
+  std::map<double, std::vector<ps::AttractorWindow>> attractor;  ///< by grid frequency; empty when off
+  int basin_checks = 0;
+};
+using Prediction = std::vector<GapPrediction>;  // by Sweep::gaps
+
 // What make_points needs of the sweep besides the runs.
 struct PointInputs {
-  const ps::WindowMap& map;
-  const ps::OrbitParams& base;               ///< the prediction's physics
+  const Prediction& prediction;              ///< by Slice::gap
+  const std::vector<Slice>& slices;
+  const ps::OrbitParams& base;               ///< the prediction's physics (room set per slice)
   const std::vector<ps::SpeciesSpec>& spec;  ///< per species
   const edmd::SystemParams& system;
   double threshold = 2.0;                    ///< verdict.threshold
 };
 
+// The points of every slice (in Sweep::slices' order), f, then Γ.
 std::vector<Point> make_points(const std::vector<double>& frequencies, const std::vector<double>& amplitudes,
                                int runs, const Results& results, const PointInputs& in) {
   std::vector<Point> points;
   const std::size_t species = in.spec.size();
+  for (const Slice& slice : in.slices)
   for (const double f : frequencies) {
+    const GapPrediction& gp = in.prediction.at(slice.gap);
     const auto mp =
-        std::find_if(in.map.points.begin(), in.map.points.end(), [&](const auto& m) { return m.axis_value == f; });
-    if (mp == in.map.points.end()) throw std::logic_error("phase-diagram: no window map point at a grid frequency");
+        std::find_if(gp.map.points.begin(), gp.map.points.end(), [&](const auto& m) { return m.axis_value == f; });
+    if (mp == gp.map.points.end()) throw std::logic_error("phase-diagram: no window map point at a grid frequency");
+    const auto attractor = gp.attractor.find(f);
     for (const double a : amplitudes) {
       Point pt;
       pt.frequency = f;
       pt.amplitude = a;
+      pt.area_fraction = slice.area_fraction;
+      pt.room = slice.room;
       const double omega = 2.0 * std::numbers::pi * f;
       pt.accel_over_g = in.system.gravity > 0.0 ? a * omega * omega / in.system.gravity
                                                 : std::numeric_limits<double>::infinity();
-      for (int k = 0; k < runs; ++k) pt.runs.push_back(&results.at({f, a, std::uint32_t(k)}));
+      for (int k = 0; k < runs; ++k)
+        pt.runs.push_back(&results.at({f, a, slice.area_fraction, slice.room, std::uint32_t(k)}));
       double sum = 0.0, sum2 = 0.0;
       std::vector<double> ratios;
       std::vector<bool> segregated;
@@ -584,19 +653,28 @@ std::vector<Point> make_points(const std::vector<double>& frequencies, const std
         pt.held_since = std::max(pt.held_since, history_held_since(r->history_time, r->history_segregated));
       if (pt.runs.front()->history_time.empty()) pt.held_since = kNaN;
       for (const PredictionLevel level : kPredictionLevels) {
-        std::vector<Standing> standings;
-        for (const auto& w : mp->species) standings.push_back(standing(w, level, a));
         LevelPrediction& lp = pt.levels[std::size_t(level)];
-        lp.region = region_at(*mp, level, a);
+        std::vector<GammaIntervals> intervals;
+        if (level == PredictionLevel::Attractor) {
+          lp.computed = attractor != gp.attractor.end();
+          if (!lp.computed) continue;
+          for (const auto& w : attractor->second) intervals.push_back(attractor_intervals(w));
+        } else {
+          for (const auto& w : mp->species) intervals.push_back(level_intervals(w, level));
+        }
+        std::vector<Standing> standings;
+        for (const auto& iv : intervals) standings.push_back(standing_in(iv, a));
+        lp.region = region_of(standings);
         lp.paper = paper_rule(standings);
         lp.strict = strict_rule(standings);
-        lp.boundary_distance = boundary_distance(*mp, level, a);
+        lp.boundary_distance = boundary_distance_of(intervals, a);
       }
       pt.region = pt.at(PredictionLevel::UniquePeriod1).region;
       // τ1 by the multipliers of the stable period-1 orbit at (f, Γ), per species (none at Γ = 0).
       pt.times.resize(species);
       for (std::size_t s = 0; s < species; ++s) {
         ps::OrbitParams op = in.base;
+        op.room = slice.room;
         op.restitution = in.spec[s].restitution;
         op.frequency = f;
         pt.times[s].tau1_orbit = a > 0.0 ? multiplier_tau1(ps::all_orbits(op, a)) : core::kInf;
@@ -606,7 +684,7 @@ std::vector<Point> make_points(const std::vector<double>& frequencies, const std
           SpeciesTimes& t = pt.times[s];
           t.tau1_measured = t.tau2_measured = t.tau2_enskog = 0.0;
           for (const auto* r : pt.runs) {
-            const std::vector<double> enskog = enskog_free_times(*r, in.system);
+            const std::vector<double> enskog = enskog_free_times(*r, slice.system);
             t.tau1_measured += r->time_scales.at(s).return_time() / n;
             t.tau2_measured += r->time_scales.at(s).mean_free_time() / n;
             t.tau2_enskog += enskog.at(s) / n;
@@ -633,12 +711,16 @@ struct RowFields {
   }
 };
 
+// The columns of each prediction level (suffixed with its level_code).
+constexpr const char* kLevelColumns[] = {"region_", "paper_", "strict_", "agrees_paper_", "agrees_strict_",
+                                         "boundary_distance_"};
+
 void write_points_csv(const fs::path& path, Metadata metadata, const std::vector<Point>& points,
                       const std::vector<std::string>& species, double threshold) {
   metadata.push_back(
       {"columns",
        fmt::format(
-           "f, gamma: the point; gamma_omega2_over_g: peak plate acceleration over g; runs; segregated_runs: runs whose "
+           "f, gamma: the point; area_fraction, H: its bilayer (grid.area_fractions, grid.gaps); gamma_omega2_over_g: peak plate acceleration over g; runs; segregated_runs: runs whose "
            "verdict is segregated; verdict: segregated or mixed where every run says so and (two or more runs) the 95% "
            "Student-t interval of S/S_relabelled over the runs, [ratio_ci_low, ratio_ci_high], lies wholly on that side "
            "of verdict.threshold = {}; undecided where the runs disagree or that interval holds the threshold; "
@@ -648,8 +730,9 @@ void write_points_csv(const fs::path& path, Metadata metadata, const std::vector
            "predicted_region (unique period-1 level, ps::classify): all (every species in PS), only_<species> (only "
            "that one), others_only (three or more species: {} not in PS, some other in PS), none; expected: the strict "
            "rule there, segregated (all), mixed (none) or open; agrees: yes/no, empty where open or undecided; then for "
-           "each level L of stable (the primary orbit's stable interval), unique (unique period-1 intervals) and closed "
-           "(closed forms, Gamma_min fold to Gamma_max pitchfork): region_L as predicted_region; paper_L: the paper's "
+           "each level L of stable (the primary orbit's stable interval), unique (unique period-1 intervals), attractor "
+           "(unique attractor, ps::unique_attractor_window; every attractor_ field empty with [attractor] enabled = "
+           "false) and closed (closed forms, Gamma_min fold to Gamma_max pitchfork): region_L as predicted_region; paper_L: the paper's "
            "rule, segregated where every species is in PS or where some are and every other is past its window's top "
            "(the gray band), else mixed; strict_L: the strict rule; agrees_paper_L, agrees_strict_L; "
            "boundary_distance_L: in Gamma to the nearest window end of any species at that level (inf without any); "
@@ -663,20 +746,24 @@ void write_points_csv(const fs::path& path, Metadata metadata, const std::vector
   std::vector<std::string> header = {"f", "gamma", "gamma_omega2_over_g", "runs", "segregated_runs", "verdict",
                                      "ratio_mean", "ratio_error", "ratio_ci_low", "ratio_ci_high", "p_min", "p_max",
                                      "held_since", "predicted_region", "expected", "agrees"};
+  header.insert(header.begin() + 2, {"area_fraction", "H"});
   for (const PredictionLevel level : kPredictionLevels)
-    for (const char* c : {"region_", "paper_", "strict_", "agrees_paper_", "agrees_strict_", "boundary_distance_"})
-      header.push_back(c + std::string(level_code(level)));
+    for (const char* c : kLevelColumns) header.push_back(c + std::string(level_code(level)));
   for (const auto& name : species)
     for (const char* c : {"tau1_orbit_", "tau1_", "tau2_", "tau2_enskog_", "tau1_over_tau2_", "tau1_orbit_over_tau2_"})
       header.push_back(c + name);
   CsvWriter csv(path, metadata, header);
   for (const auto& p : points) {
     RowFields row;
-    row.add(p.frequency, p.amplitude, p.accel_over_g, std::int64_t(p.runs.size()), std::int64_t(p.segregated_runs),
+    row.add(p.frequency, p.amplitude, p.area_fraction, p.room, p.accel_over_g, std::int64_t(p.runs.size()), std::int64_t(p.segregated_runs),
             p.verdict(), p.ratio_mean, p.ratio_error, p.ratio.low(), p.ratio.high(), p.p_min, p.p_max, p.held_since,
             region_code(p.region, species), std::string(expected_text(p.expected())), p.agrees());
     for (const PredictionLevel level : kPredictionLevels) {
       const LevelPrediction& l = p.at(level);
+      if (!l.computed) {
+        for (std::size_t k = 0; k < std::size(kLevelColumns); ++k) row.put(std::string());
+        continue;
+      }
       row.add(region_code(l.region, species), std::string(expected_text(l.paper)), std::string(expected_text(l.strict)),
               agreement(l.paper, p.decided), agreement(l.strict, p.decided), l.boundary_distance);
     }
@@ -744,21 +831,23 @@ void write_runs_csv(const fs::path& path, Metadata metadata, const std::vector<P
 // A row per verdict sample of every run (with verdict.history_interval > 0).
 void write_history_csv(const fs::path& path, Metadata metadata, const std::vector<Point>& points) {
   metadata.push_back({"columns",
-                      "f, gamma, run (1-based), seed; time: of the sample; ratio: S/S_relabelled_mean there; "
+                      "f, gamma, area_fraction, H, run (1-based), seed; time: of the sample; ratio: S/S_relabelled_mean there; "
                       "segregated: the verdict it gives (1/0: S above every relabelling and ratio > verdict.threshold)",
                       ""});
-  CsvWriter csv(path, metadata, {"f", "gamma", "run", "seed", "time", "ratio", "segregated"});
+  CsvWriter csv(path, metadata, {"f", "gamma", "area_fraction", "H", "run", "seed", "time", "ratio", "segregated"});
   for (const auto& p : points)
     for (const auto* r : p.runs)
       for (std::size_t k = 0; k < r->history_time.size(); ++k)
-        csv.row(r->frequency, r->amplitude, std::int64_t(r->run + 1), std::int64_t(r->seed), r->history_time[k],
+        csv.row(r->frequency, r->amplitude, r->area_fraction, r->room, std::int64_t(r->run + 1), std::int64_t(r->seed), r->history_time[k],
                 r->history_ratio[k], std::int64_t(r->history_segregated[k]));
   csv.close();
 }
 
+// The figure of one slice (its points and its gap's map), drawn to `output_name`.
 std::string figure_script(const FigureOptions& fig, const SceneDocument& doc, const SimulateScene& scene,
-                          const ps::WindowMap& map, const std::vector<Point>& points, double top) {
-  const auto& p = scene.system;
+                          const Slice& slice, const ps::WindowMap& map, const std::vector<Point>& points, double top,
+                          const std::string& output_name) {
+  const auto& p = slice.system;
   std::vector<std::string> names, labels;
   for (std::size_t s = 0; s < scene.species_count(); ++s) {
     names.push_back(scene.species_name(s));
@@ -766,9 +855,10 @@ std::string figure_script(const FigureOptions& fig, const SceneDocument& doc, co
   }
   RegionsPlot plot;
   plot.comment = "syncseg phase-diagram figure: simulated verdicts over the predicted PS regions (paper Fig. 7).";
-  plot.output_name = "phase_diagram.png";
-  plot.title = fmt::format("{}: {} beads of {}, L = {}, H = {}; verdict at t = {}{}", scene.name, p.total(),
-                           join(labels), format_number(p.box), format_number(p.room), format_number(scene.t_end),
+  plot.output_name = output_name;
+  plot.title = fmt::format("{}: {} beads of {} (φ = {:.3g}), L = {}, H = {}; verdict at t = {}{}", scene.name,
+                           p.total(), join(labels), slice.area_fraction, format_number(p.box), format_number(p.room),
+                           format_number(scene.t_end),
                            scene.runs > 1 ? fmt::format(", {} runs", scene.runs) : "");
   plot.axis_label = "f (1/time unit)";
   plot.log_scale = true;
@@ -819,13 +909,81 @@ struct Sweep {
   double history_interval = 0.0;                      ///< verdict.history_interval
   std::vector<std::string> names;    ///< in the scene's order: the prediction's first species is names[0]
   std::vector<double> frequencies, amplitudes;  ///< the grid, sorted
+  std::vector<double> area_fractions, gaps;     ///< the grid's bilayers' axes, sorted (the system's own when unset)
+  std::vector<Slice> slices;                    ///< every area fraction with every gap
   ThreadJobsOptions jobs;
-  ps::OrbitParams base;  ///< the prediction's physics (restitution and frequency set per species and point)
+  ps::OrbitParams base;  ///< the prediction's physics (restitution, frequency, room set per species and point)
   std::vector<ps::SpeciesSpec> spec;
   ps::WindowOptions window;
+  AttractorRequest attractor;  ///< [attractor]: the unique-attractor level
   std::optional<fs::path> gnuplot;  ///< set when the figure is drawn
   std::vector<double> map_axis;     ///< the grid's frequencies and, for the figure's shading, more
 };
+
+// The scene's bilayer with `total` beads, shared among the species in the scene's shares
+// (as system.beads is: every species but the last rounded, the last the rest).
+edmd::SystemParams with_beads(edmd::SystemParams p, std::int64_t total) {
+  const std::int64_t scene_total = p.total();
+  std::int64_t assigned = 0;
+  for (std::size_t s = 0; s + 1 < p.counts.size(); ++s) {
+    const double share = double(p.counts[s]) / double(scene_total);
+    p.counts[s] = std::min<std::int64_t>(total - assigned, std::llround(share * double(total)));
+    assigned += p.counts[s];
+  }
+  p.counts.back() = total - assigned;
+  return p;
+}
+
+// grid.area_fractions and grid.gaps: the bilayers of the sweep (each validated as the
+// scene's, errors naming the list element), every area fraction with every gap.
+void read_bilayers(const SceneDocument& doc, Sweep& sweep) {
+  const edmd::SystemParams& system = sweep.scene.system;
+  std::vector<edmd::SystemParams> by_fraction;
+  if (doc.has("grid.area_fractions")) {
+    grid_values(doc, "grid.area_fractions");  // not empty, not too many
+    const std::vector<double> given = doc.numbers("grid.area_fractions");
+    for (std::size_t i = 0; i < given.size(); ++i) {
+      const std::string key = fmt::format("grid.area_fractions[{}]", i);
+      const double beads = std::round(given[i] * 4.0 * system.box * system.box / std::numbers::pi);
+      // φ < 1 keeps the count far below edmd's 2^31 (L < 16385); validate() checks it fits.
+      if (beads < 1.0)
+        doc.fail_out_of_range(key, format_number(given[i]),
+                              fmt::format("an area fraction of at least one bead in L = {}", format_number(system.box)));
+      edmd::SystemParams p = with_beads(system, std::int64_t(beads));
+      for (std::size_t s = 0; s < p.counts.size(); ++s)
+        if (p.counts[s] < 1)
+          doc.fail(key, fmt::format("key '{}' = {}: {} beads leave species {} none", key, format_number(given[i]),
+                                    std::int64_t(beads), sweep.names[s]));
+      doc.validate_with([&] { p.validate(); }, {{"beads", key}});
+      by_fraction.push_back(p);
+    }
+  } else {
+    by_fraction.push_back(system);  // as it is: its area fraction is the records' (area_fraction_of)
+  }
+  std::vector<double> gaps = {system.room};
+  if (doc.has("grid.gaps")) {
+    gaps = grid_values(doc, "grid.gaps");
+    const std::vector<double> given = doc.numbers("grid.gaps");
+    for (std::size_t j = 0; j < given.size(); ++j)
+      for (const auto& b : by_fraction) {
+        edmd::SystemParams p = b;
+        p.room = given[j];
+        doc.validate_with([&] { p.validate(); }, {{"gap.H", fmt::format("grid.gaps[{}]", j)}});
+      }
+  }
+  std::sort(by_fraction.begin(), by_fraction.end(),
+            [](const auto& x, const auto& y) { return area_fraction_of(x) < area_fraction_of(y); });
+  for (const auto& b : by_fraction)
+    if (sweep.area_fractions.empty() || sweep.area_fractions.back() != area_fraction_of(b)) {
+      sweep.area_fractions.push_back(area_fraction_of(b));
+      for (std::size_t j = 0; j < gaps.size(); ++j) {
+        Slice slice{area_fraction_of(b), gaps[j], j, b};
+        slice.system.room = gaps[j];
+        sweep.slices.push_back(slice);
+      }
+    }
+  sweep.gaps = gaps;
+}
 
 Sweep read_sweep(const SceneDocument& doc, const PhaseFlags& flags) {
   Sweep sweep;
@@ -836,15 +994,18 @@ Sweep read_sweep(const SceneDocument& doc, const PhaseFlags& flags) {
   for (std::size_t s = 0; s < scene.species_count(); ++s) names.push_back(scene.species_name(s));
   const std::vector<double>& frequencies = sweep.frequencies = grid_values(doc, "grid.frequencies");
   const std::vector<double>& amplitudes = sweep.amplitudes = grid_values(doc, "grid.amplitudes");
+  read_bilayers(doc, sweep);
   // Every point must make a valid bilayer; an error names the list element as written.
   const std::vector<double> given_f = doc.numbers("grid.frequencies"), given_a = doc.numbers("grid.amplitudes");
   for (std::size_t i = 0; i < given_f.size(); ++i)
     for (std::size_t j = 0; j < given_a.size(); ++j) {
-      edmd::SystemParams p = scene.system;
-      p.drive.frequency = given_f[i];
-      p.drive.amplitude = given_a[j];
-      doc.validate_with([&] { p.validate(); }, {{"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
-                                                {"drive.amplitude", fmt::format("grid.amplitudes[{}]", j)}});
+      for (const Slice& slice : sweep.slices) {
+        edmd::SystemParams p = slice.system;
+        p.drive.frequency = given_f[i];
+        p.drive.amplitude = given_a[j];
+        doc.validate_with([&] { p.validate(); }, {{"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
+                                                  {"drive.amplitude", fmt::format("grid.amplitudes[{}]", j)}});
+      }
     }
   sweep.history_interval = doc.number("verdict.history_interval");
   sweep.early_stop_hold = doc.number("run.early_stop_hold");
@@ -863,11 +1024,14 @@ Sweep read_sweep(const SceneDocument& doc, const PhaseFlags& flags) {
   }
   sweep.jobs = ThreadJobsOptions{.threads = flags.jobs};
   sweep.jobs.validate();
-  const double sweep_runs = double(frequencies.size()) * double(amplitudes.size()) * double(scene.runs);
+  const double sweep_runs =
+      double(frequencies.size()) * double(amplitudes.size()) * double(sweep.slices.size()) * double(scene.runs);
   if (sweep_runs > kMaxSweepRuns)
-    doc.fail("run.runs", fmt::format("{} frequencies x {} amplitudes x {} runs = {:.3g} runs: allowed at most {:.3g} "
+    doc.fail("run.runs", fmt::format("{} frequencies x {} amplitudes{} x {} runs = {:.3g} runs: allowed at most {:.3g} "
                                      "in one sweep",
-                                     frequencies.size(), amplitudes.size(), scene.runs, sweep_runs, kMaxSweepRuns));
+                                     frequencies.size(), amplitudes.size(),
+                                     sweep.slices.size() > 1 ? fmt::format(" x {} bilayers", sweep.slices.size()) : "",
+                                     scene.runs, sweep_runs, kMaxSweepRuns));
 
   // The prediction: the windows of every species at the grid's frequencies (and, for the
   // figure's shading, at log-spaced ones across them).
@@ -880,16 +1044,24 @@ Sweep read_sweep(const SceneDocument& doc, const PhaseFlags& flags) {
     spec.push_back({scene.species_name(s), scene.system.restitution.plate[s]});
   // The prediction's parameters at every grid frequency (the analytic solver has its own
   // limits, e.g. ε < 1); an error names the list element as written.
+  const bool gap_axis = doc.has("grid.gaps");
+  const std::vector<double> given_h = gap_axis ? doc.numbers("grid.gaps") : std::vector<double>{base.room};
+  const auto gap_key = [&](std::size_t j) { return gap_axis ? fmt::format("grid.gaps[{}]", j) : std::string("system.H"); };
   for (const auto& s : spec)
-    for (std::size_t i = 0; i < given_f.size(); ++i) {
-      ps::OrbitParams p = base;
-      p.restitution = s.restitution;
-      p.frequency = given_f[i];
-      doc.validate_with([&] { p.validate(); }, {{"gap.H", "system.H"}, {"gravity", "system.gravity"},
-                                                {"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
-                                                {"restitution", "species." + s.name + ".restitution"}});
-    }
-  const ps::WindowOptions& window_options = sweep.window = read_window_options(doc, base.room, "system.H");
+    for (std::size_t i = 0; i < given_f.size(); ++i)
+      for (std::size_t j = 0; j < given_h.size(); ++j) {
+        ps::OrbitParams p = base;
+        p.restitution = s.restitution;
+        p.frequency = given_f[i];
+        p.room = given_h[j];
+        doc.validate_with([&] { p.validate(); }, {{"gap.H", gap_key(j)}, {"gravity", "system.gravity"},
+                                                  {"drive.frequency", fmt::format("grid.frequencies[{}]", i)},
+                                                  {"restitution", "species." + s.name + ".restitution"}});
+      }
+  // The search's limits hold at every gap (the smallest is the strictest).
+  for (std::size_t j = 0; j < given_h.size(); ++j) sweep.window = read_window_options(doc, given_h[j], gap_key(j));
+  const ps::WindowOptions& window_options = sweep.window;
+  sweep.attractor = read_attractor_request(doc);
   // The windows are searched in [gamma_low, gamma_high] only: a grid amplitude outside would
   // be classified against clipped windows. Γ = 0 (no drive, no PS) is exact.
   for (std::size_t j = 0; j < given_a.size(); ++j) {
@@ -911,16 +1083,18 @@ Sweep read_sweep(const SceneDocument& doc, const PhaseFlags& flags) {
       // Only for the looks: a shading frequency the solver refuses is left out.
       const double f = std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * double(k) / double(n - 1));
       bool valid = true;
-      for (const auto& sp : spec) {
-        ps::OrbitParams p = base;
-        p.restitution = sp.restitution;
-        p.frequency = f;
-        try {
-          p.validate();
-        } catch (const std::exception&) {
-          valid = false;
+      for (const auto& sp : spec)
+        for (const double room : sweep.gaps) {
+          ps::OrbitParams p = base;
+          p.restitution = sp.restitution;
+          p.frequency = f;
+          p.room = room;
+          try {
+            p.validate();
+          } catch (const std::exception&) {
+            valid = false;
+          }
         }
-      }
       if (valid) map_axis.push_back(f);
     }
     std::sort(map_axis.begin(), map_axis.end());
@@ -936,6 +1110,12 @@ Sweep read_sweep(const SceneDocument& doc, const PhaseFlags& flags) {
   }
 
   return sweep;
+}
+
+std::string run_name(const RunKey& key) {
+  return fmt::format("(f = {}, Γ = {}, φ = {}, H = {}, run {})", format_number(std::get<0>(key)),
+                     format_number(std::get<1>(key)), format_number(std::get<2>(key)), format_number(std::get<3>(key)),
+                     std::get<4>(key) + 1);
 }
 
 // What running a sweep's runs did, for the summary.
@@ -956,12 +1136,14 @@ fs::path checkpoint_path(const Sweep& sweep, const std::optional<ShardOptions>& 
 // short runs alike).
 std::vector<Task> sweep_tasks(const Sweep& sweep, const std::optional<ShardOptions>& shard) {
   std::vector<Task> all;
-  for (const double f : sweep.frequencies)
-    for (const double a : sweep.amplitudes)
-      for (int k = 0; k < sweep.scene.runs; ++k) all.push_back(Task{f, a, std::uint32_t(k)});
+  for (const Slice& slice : sweep.slices)
+    for (const double f : sweep.frequencies)
+      for (const double a : sweep.amplitudes)
+        for (int k = 0; k < sweep.scene.runs; ++k)
+          all.push_back(Task{f, a, slice.area_fraction, slice.room, std::uint32_t(k)});
   if (!shard) return all;
   std::vector<double> costs;
-  for (const auto& t : all) costs.push_back(expected_cost(t, sweep.scene.system.gravity));
+  for (const auto& t : all) costs.push_back(expected_cost(t, sweep.scene.system));
   std::vector<Task> mine;
   for (const std::size_t i : shard->select(costs)) mine.push_back(all[i]);
   return mine;
@@ -991,7 +1173,7 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, const std::opti
     else todo.push_back(t);
   }
   std::vector<double> costs;
-  for (const auto& t : todo) costs.push_back(expected_cost(t, scene.system.gravity));
+  for (const auto& t : todo) costs.push_back(expected_cost(t, scene.system));
   {
     std::vector<Task> ordered;
     for (const std::size_t i : longest_first(costs)) ordered.push_back(todo[i]);
@@ -1035,9 +1217,7 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, const std::opti
             BinaryReader in(bytes);
             finished[i] = get_result(in);
             if (!in.done() || finished[i]->key() != todo[i].key())
-              throw RunError(fmt::format("MPI: a corrupt result for f = {}, Γ = {}, run {}",
-                                         format_number(todo[i].frequency), format_number(todo[i].amplitude),
-                                         todo[i].run + 1));
+              throw RunError(fmt::format("MPI: a corrupt result for {}", run_name(todo[i].key())));
             keep(i);
             done += scene.t_end;
             progress.update(done);
@@ -1055,7 +1235,7 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, const std::opti
                                double(world->bytes_received()) / double(todo.size()), world->busy_seconds(),
                                1e3 * world->busy_seconds() / double(todo.size()));
   } else {
-    const RunSetup setup{scene, sweep.verdict, sweep.time_scales, sweep.early_stop_hold};
+    const RunSetup setup{scene, sweep.slices, sweep.verdict, sweep.time_scales, sweep.early_stop_hold};
     ThreadJobsOptions job_options = sweep.jobs;
     job_options.interrupt = &stop_signal_flag();  // SIGTERM, SIGINT, SIGHUP: the runs under way are abandoned
     ThreadJobs jobs(job_options);
@@ -1105,7 +1285,7 @@ SweepRuns run_sweep(const Sweep& sweep, const PhaseFlags& flags, const std::opti
 // An MPI rank > 0: runs the tasks rank 0 hands out and sends back each result (the bytes of
 // put_result); writes nothing.
 void serve_sweep(const Sweep& sweep, MpiWorld& world) {
-  const RunSetup setup{sweep.scene, sweep.verdict, sweep.time_scales, sweep.early_stop_hold};
+  const RunSetup setup{sweep.scene, sweep.slices, sweep.verdict, sweep.time_scales, sweep.early_stop_hold};
   world.serve(
       [&](const std::string& bytes, const JobContext& context) -> std::optional<std::string> {
         const std::optional<RunResult> r = run_task(setup, task_of(bytes), [](double) {}, context);
@@ -1122,7 +1302,7 @@ void serve_sweep(const Sweep& sweep, MpiWorld& world) {
 
 // The CSVs and the figure, staged in `batch` and committed (all or nothing).
 std::vector<fs::path> write_sweep_outputs(const SceneDocument& doc, const Sweep& sweep, const std::vector<Point>& points,
-                                          const ps::WindowMap& map, const PhaseFlags& flags,
+                                          const Prediction& prediction, const PhaseFlags& flags,
                                           const Invocation& invocation, OutputBatch& batch) {
   const SimulateScene& scene = sweep.scene;
   Metadata metadata = run_metadata(invocation, scene.file.string());
@@ -1134,7 +1314,16 @@ std::vector<fs::path> write_sweep_outputs(const SceneDocument& doc, const Sweep&
   metadata.push_back({"prediction.levels", "stable, unique (period-1), closed (forms): the _L columns", ""});
   metadata.push_back({"prediction.near_boundary", format_number(kNearBoundary),
                       "Gamma: the summary's agreement counts points this close to a window end apart"});
-  metadata.push_back({"prediction.max_error", fmt::format("{:.3g}", map.max_error), "bead diameters"});
+  double max_error = 0.0;
+  for (const auto& gp : prediction) max_error = std::max(max_error, gp.map.max_error);
+  metadata.push_back({"prediction.max_error", fmt::format("{:.3g}", max_error), "bead diameters"});
+  metadata.push_back({"prediction.attractor",
+                      sweep.attractor.enabled
+                          ? fmt::format("basin checks of {} initial conditions, probe step {}, resolution {}",
+                                        sweep.attractor.samples(), format_number(sweep.attractor.probe_step),
+                                        format_number(sweep.attractor.resolution))
+                          : std::string("off ([attractor] enabled = false): the attractor_ columns are empty"),
+                      ""});
   batch.track_as("phase-diagram " + scene.name);
   write_points_csv(batch.stage("phase_diagram.csv"), metadata, points, sweep.names, sweep.verdict.threshold);
   write_runs_csv(batch.stage("phase_diagram_runs.csv"), metadata, points, sweep.names, sweep.time_scales.has_value(),
@@ -1144,7 +1333,18 @@ std::vector<fs::path> write_sweep_outputs(const SceneDocument& doc, const Sweep&
     const FigureOptions fig = read_figure_options(doc, "observe.figure");
     const double key_top = doc.number("observe.figure.gamma_max");
     const double top = key_top > 0.0 ? key_top : 1.15 * sweep.amplitudes.back() + (sweep.amplitudes.back() == 0.0 ? 0.1 : 0.0);
-    render_figure(batch, *sweep.gnuplot, "phase_diagram", figure_script(fig, doc, scene, map, points, top), fig.keep_script);
+    // One figure per bilayer when there are several, each with its own points.
+    for (const Slice& slice : sweep.slices) {
+      const std::string base = sweep.slices.size() == 1 ? std::string("phase_diagram")
+                                                        : fmt::format("phase_diagram_phi{:.3g}_H{}", slice.area_fraction,
+                                                                      format_number(slice.room));
+      std::vector<Point> mine;
+      for (const auto& pt : points)
+        if (pt.area_fraction == slice.area_fraction && pt.room == slice.room) mine.push_back(pt);
+      render_figure(batch, *sweep.gnuplot, base,
+                    figure_script(fig, doc, scene, slice, prediction.at(slice.gap).map, mine, top, base + ".png"),
+                    fig.keep_script);
+    }
   }
   return batch.commit();
 }
@@ -1158,6 +1358,10 @@ void print_level_agreement(const std::vector<Point>& points) {
   fmt::print("    {:<16} {:<7} {:>9} {:>9}\n", "level", "rule", "away", "near");
   for (const PredictionLevel level : kPredictionLevels)
     for (const bool paper : {true, false}) {
+      if (!points.empty() && !points.front().at(level).computed) {
+        fmt::print("    {:<16} {:<7} {:>9} {:>9}\n", level_text(level), paper ? "paper" : "strict", "off", "off");
+        continue;
+      }
       int agree[2] = {0, 0}, total[2] = {0, 0};  // [away, near]
       for (const auto& pt : points) {
         const LevelPrediction& l = pt.at(level);
@@ -1221,18 +1425,36 @@ void print_early_stop_replay(const std::vector<Point>& points, double t_end) {
 }
 
 void print_sweep_summary(const Sweep& sweep, const std::vector<Point>& points, const Results& results,
-                         const SweepRuns& runs, const ps::WindowMap& map, double predict_seconds) {
+                         const SweepRuns& runs, const Prediction& prediction, double predict_seconds) {
   const SimulateScene& scene = sweep.scene;
   const auto& p = scene.system;
-  fmt::print("{}: bilayer of {} beads, L = {}, H = {}, g = {}; {} frequencies x {} amplitudes, {} run{} each to t = {} "
-             "(seed {}{})\n",
+  const bool slices = sweep.slices.size() > 1;
+  fmt::print("{}: bilayer of {} beads, L = {}, H = {}, g = {}; {} frequencies x {} amplitudes{}, {} run{} each to t = "
+             "{} (seed {}{})\n",
              scene.name, p.total(), format_number(p.box), format_number(p.room), format_number(p.gravity),
-             sweep.frequencies.size(), sweep.amplitudes.size(), scene.runs, scene.runs == 1 ? "" : "s", format_number(scene.t_end),
+             sweep.frequencies.size(), sweep.amplitudes.size(),
+             slices ? fmt::format(" x {} area fractions x {} gaps H", sweep.area_fractions.size(), sweep.gaps.size())
+                    : "",
+             scene.runs, scene.runs == 1 ? "" : "s", format_number(scene.t_end),
              p.seed, scene.runs == 1 ? "" : fmt::format("..{}", p.seed + std::uint64_t(scene.runs - 1)));
   fmt::print("  {:>8} {:>8} {:>8}  {:<28} {:<14} {:>16}  {}\n", "f", "Γ", "Γω²/g", "predicted (unique period-1)",
              "simulated", "S/S_relabelled", "agrees");
   int agree = 0, definite = 0, undecided = 0, open_segregated = 0, open = 0, below_g = 0, below_g_disagree = 0;
+  const Point* slice_start = nullptr;  // of the slice being printed (with several)
+  int slice_agree = 0, slice_definite = 0;
+  const auto end_slice = [&] {
+    if (slices && slice_start)
+      fmt::print("    (φ = {:.4g}, H = {}: {} of {} definite points agree)\n", slice_start->area_fraction,
+                 format_number(slice_start->room), slice_agree, slice_definite);
+    slice_agree = slice_definite = 0;
+  };
   for (const auto& pt : points) {
+    if (slices && (!slice_start || pt.area_fraction != slice_start->area_fraction || pt.room != slice_start->room)) {
+      end_slice();
+      slice_start = &pt;
+      fmt::print("  φ = {:.4g} ({} beads), H = {}:\n", pt.area_fraction,
+                 slice_of(sweep.slices, pt.area_fraction, pt.room).system.total(), format_number(pt.room));
+    }
     const std::string ratio = scene.runs > 1 ? fmt::format("{:.3g} ± {:.2g}", pt.ratio_mean, pt.ratio_error)
                                              : fmt::format("{:.3g}", pt.ratio_mean);
     std::string verdict = pt.verdict();
@@ -1249,13 +1471,16 @@ void print_sweep_summary(const Sweep& sweep, const std::vector<Point>& points, c
       ++undecided;
     } else {
       ++definite;
+      ++slice_definite;
       agree += agrees == "yes" ? 1 : 0;
+      slice_agree += agrees == "yes" ? 1 : 0;
       if (pt.accel_over_g < 1.0) {
         ++below_g;
         below_g_disagree += agrees == "no" ? 1 : 0;
       }
     }
   }
+  end_slice();
   fmt::print("  agreement: {} of {} points where the prediction is definite (every species in PS: segregated; none: "
              "mixed){}{}\n",
              agree, definite,
@@ -1295,8 +1520,23 @@ void print_sweep_summary(const Sweep& sweep, const std::vector<Point>& points, c
   fmt::print("  invariant checks: {} passed (tolerance {}; deepest overlap {:.3g}, deepest plate penetration {:.3g}); "
              "{} collisions made elastic by TC\n",
              checks, format_number(scene.invariant_tolerance), overlap, penetration, tc);
-  fmt::print("  prediction: {} window searches in {:.3g} s, largest boundary error {:.2g} in Γ\n",
-             map.points.size() * sweep.spec.size(), predict_seconds, map.max_error);
+  std::size_t searches = 0;
+  double max_error = 0.0;
+  int basin_checks = 0;
+  for (const auto& gp : prediction) {
+    searches += gp.map.points.size() * sweep.spec.size();
+    max_error = std::max(max_error, gp.map.max_error);
+    basin_checks += gp.basin_checks;
+  }
+  fmt::print("  prediction: {} window searches{}, {} in {:.3g} s, largest boundary error {:.2g} in Γ\n", searches,
+             slices ? fmt::format(" ({} gaps H)", prediction.size()) : "",
+             sweep.attractor.enabled
+                 ? fmt::format("unique-attractor level of {} species x {} frequencies by {} basin checks of {} initial "
+                               "conditions",
+                               sweep.spec.size() * prediction.size(), sweep.frequencies.size(), basin_checks,
+                               sweep.attractor.samples())
+                 : std::string("unique-attractor level off"),
+             predict_seconds, max_error);
   std::error_code ec;
   if (scene.keep_checkpoint && fs::exists(scene.checkpoint, ec))
     fmt::print("  checkpoint kept: {} ({} finished runs; --resume reuses them; {} written this process)\n",
@@ -1305,26 +1545,65 @@ void print_sweep_summary(const Sweep& sweep, const std::vector<Point>& points, c
 
 // The predicted regions (about a second): before the runs, so that a bad window search
 // fails before them, not after. A signal here stops at the next window search.
-ps::WindowMap predict(const Sweep& sweep, const std::string& unchanged) {
+// Per gap: the window map, then (with [attractor] enabled) the unique-attractor level of
+// every species at every grid frequency (seconds each: on the progress line, and a signal
+// stops between two of them).
+Prediction predict(const Sweep& sweep, const PhaseFlags& flags, const std::string& unchanged) {
   const auto stop_between_searches = [&](double) {
     if (const int signal = stop_signal(); signal != 0)
       throw InterruptedError(fmt::format("interrupted by {} while predicting the regions, before any run: {}",
                                          signal_name(signal), unchanged));
   };
-  return ps::window_map(sweep.base, sweep.spec, ps::MapAxis::Frequency, sweep.map_axis, sweep.window,
-                        stop_between_searches);
+  const bool attractor = sweep.attractor.enabled;
+  const double searches = double(sweep.gaps.size() * sweep.spec.size() * sweep.frequencies.size());
+  Progress progress(fmt::format("phase-diagram {}: unique-attractor level", sweep.scene.name),
+                    attractor ? searches : 0.0, "species x frequencies",
+                    ProgressOptions{.quiet = flags.quiet || !attractor});
+  double done = 0.0;
+  Prediction out;
+  for (const double room : sweep.gaps) {
+    GapPrediction& gp = out.emplace_back();
+    gp.room = room;
+    ps::OrbitParams base = sweep.base;
+    base.room = room;
+    gp.map = ps::window_map(base, sweep.spec, ps::MapAxis::Frequency, sweep.map_axis, sweep.window,
+                            stop_between_searches);
+    if (!attractor) continue;
+    for (const auto& mp : gp.map.points) {
+      if (!std::binary_search(sweep.frequencies.begin(), sweep.frequencies.end(), mp.axis_value)) continue;
+      std::vector<ps::AttractorWindow>& windows = gp.attractor[mp.axis_value];
+      for (const auto& w : mp.species) {
+        stop_between_searches(0.0);
+        ps::OrbitParams p = mp.params;
+        p.restitution = w.species.restitution;
+        ps::WindowReport report;
+        report.stable = w.stable;
+        report.unique = w.unique;
+        windows.push_back(report.unique.empty()
+                              ? ps::AttractorWindow{}
+                              : ps::unique_attractor_window(p, report, sweep.attractor.basin,
+                                                            sweep.attractor.probe_step, sweep.attractor.resolution,
+                                                            [&](double fraction) { progress.update(done + fraction); }));
+        gp.basin_checks += windows.back().basin_checks;
+        progress.update(++done);
+      }
+    }
+  }
+  progress.finish();
+  return out;
 }
 
 // The points, the outputs and the summary of a sweep whose runs are all in `results`.
 void finish_sweep(const SceneDocument& doc, const Sweep& sweep, const PhaseFlags& flags, const Invocation& invocation,
-                  const Results& results, const SweepRuns& runs, const ps::WindowMap& map, double predict_seconds) {
+                  const Results& results, const SweepRuns& runs, const Prediction& prediction,
+                  double predict_seconds) {
   const SimulateScene& scene = sweep.scene;
   const std::vector<Point> points =
       make_points(sweep.frequencies, sweep.amplitudes, scene.runs, results,
-                  PointInputs{map, sweep.base, sweep.spec, scene.system, sweep.verdict.threshold});
+                  PointInputs{prediction, sweep.slices, sweep.base, sweep.spec, scene.system, sweep.verdict.threshold});
   OutputBatch batch(scene.output_dir);
-  const auto written = write_sweep_outputs(doc, sweep, points, map, flags, invocation, batch);
-  print_sweep_summary(sweep, points, results, runs, map, predict_seconds);
+  const auto written = write_sweep_outputs(doc, sweep, points, prediction, flags, invocation, batch);
+  print_sweep_summary(sweep, points, results, runs, prediction, predict_seconds);
   print_written(written, batch);
 }
 
@@ -1372,8 +1651,8 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
 
   const auto tp = Clock::now();
   // No run has started during the prediction, so the checkpoint is as it was.
-  const ps::WindowMap map =
-      predict(sweep, flags.resume ? "the checkpoint is unchanged; resume with --resume" : "nothing was run or written");
+  const Prediction prediction = predict(
+      sweep, flags, flags.resume ? "the checkpoint is unchanged; resume with --resume" : "nothing was run or written");
   const double predict_seconds = std::chrono::duration<double>(Clock::now() - tp).count();
 
   Results results;  // every finished run, this grid's and (from the checkpoint) others'
@@ -1382,7 +1661,7 @@ void run_phase_diagram(const PhaseFlags& flags, const Invocation& invocation) {
   // Removed only when asked (run.keep_checkpoint = false) and only if it is this sweep's
   // (with run.checkpoints = false a checkpoint found there is someone else's); after the
   // outputs are written (finish_sweep throws before that on a failure).
-  finish_sweep(doc, sweep, flags, invocation, results, runs, map, predict_seconds);
+  finish_sweep(doc, sweep, flags, invocation, results, runs, prediction, predict_seconds);
   if (!scene.keep_checkpoint && scene.write_checkpoints) fs::remove(scene.checkpoint, ec);
   remove_checkpoint_temporaries(scene.checkpoint);
 }
@@ -1413,11 +1692,6 @@ std::vector<fs::path> shard_files(const std::vector<std::string>& inputs) {
   return files;
 }
 
-std::string run_name(const std::tuple<double, double, std::uint32_t>& key) {
-  return fmt::format("(f = {}, Γ = {}, run {})", format_number(std::get<0>(key)), format_number(std::get<1>(key)),
-                     std::get<2>(key) + 1);
-}
-
 // `phase-diagram merge`: the shards' runs joined, then the outputs of a one-process sweep.
 void run_merge(const PhaseFlags& flags, const Invocation& invocation) {
   const auto schema = phase_diagram_schema(scene_species(flags.scene));
@@ -1426,7 +1700,7 @@ void run_merge(const PhaseFlags& flags, const Invocation& invocation) {
   const SimulateScene& scene = sweep.scene;
   const std::string fingerprint = run_fingerprint(scene);
   Results results;
-  std::map<std::tuple<double, double, std::uint32_t>, fs::path> source;
+  std::map<RunKey, fs::path> source;
   const std::vector<fs::path> files = shard_files(flags.shards);
   for (const auto& file : files) {
     // restore refuses a shard of another scene, naming the file and the first difference.
@@ -1459,12 +1733,12 @@ void run_merge(const PhaseFlags& flags, const Invocation& invocation) {
   const StopSignals stop_signals;
   const std::vector<FolderLock> locks = lock_folders({{scene.output_dir, "output.dir", "--out"}});
   const auto tp = Clock::now();
-  const ps::WindowMap map = predict(sweep, "nothing was written");
+  const Prediction prediction = predict(sweep, flags, "nothing was written");
   const double predict_seconds = std::chrono::duration<double>(Clock::now() - tp).count();
   SweepRuns runs;
   runs.reused = grid_runs;
   std::cerr << fmt::format("merge: {} runs from {} shard files\n", grid_runs, files.size());
-  finish_sweep(doc, sweep, flags, invocation, results, runs, map, predict_seconds);
+  finish_sweep(doc, sweep, flags, invocation, results, runs, prediction, predict_seconds);
 }
 
 }  // namespace
@@ -1480,6 +1754,8 @@ void add_key_flags(CLI::App& sub, PhaseFlags& flags) {
   keys.value<std::int64_t>(sub, "--runs", "run.runs", "independent seeds per point");
   keys.value<std::int64_t>(sub, "--seed", "system.seed", "seed of the first run of every point");
   keys.value<std::int64_t>(sub, "--beads", "system.beads", "total beads (shared by fraction)");
+  keys.toggle(sub, "--attractor", "--no-attractor", "attractor.enabled",
+              "the prediction's unique-attractor level (default off: seconds a species x frequency)");
   sub.add_option("--observe", flags.observe, "add outputs: figure")->delimiter(',');
   sub.add_flag("--no-figures", flags.no_figures, "skip the PNG (and the need for gnuplot)");
   keys.value<std::string>(sub, "--out", "output.dir", "output directory (default out/<scene name>)");

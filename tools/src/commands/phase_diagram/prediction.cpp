@@ -15,6 +15,7 @@ const char* level_code(PredictionLevel level) noexcept {
   switch (level) {
     case PredictionLevel::Stable: return "stable";
     case PredictionLevel::UniquePeriod1: return "unique";
+    case PredictionLevel::Attractor: return "attractor";
     case PredictionLevel::ClosedForm: return "closed";
   }
   return "?";
@@ -24,13 +25,14 @@ const char* level_text(PredictionLevel level) noexcept {
   switch (level) {
     case PredictionLevel::Stable: return "stable";
     case PredictionLevel::UniquePeriod1: return "unique period-1";
+    case PredictionLevel::Attractor: return "unique attractor";
     case PredictionLevel::ClosedForm: return "closed forms";
   }
   return "?";
 }
 
-std::vector<std::pair<double, double>> level_intervals(const ps::SpeciesWindow& window, PredictionLevel level) {
-  std::vector<std::pair<double, double>> out;
+GammaIntervals level_intervals(const ps::SpeciesWindow& window, PredictionLevel level) {
+  GammaIntervals out;
   switch (level) {
     case PredictionLevel::Stable:
       if (window.stable) out.emplace_back(window.stable->low.gamma, window.stable->high.gamma);
@@ -42,13 +44,24 @@ std::vector<std::pair<double, double>> level_intervals(const ps::SpeciesWindow& 
       if (window.closed.gamma_max > window.closed.gamma_min)
         out.emplace_back(window.closed.gamma_min, window.closed.gamma_max);
       break;
+    case PredictionLevel::Attractor: break;  // not in the map: attractor_intervals
   }
   std::sort(out.begin(), out.end());
   return out;
 }
 
+GammaIntervals attractor_intervals(const ps::AttractorWindow& window) {
+  GammaIntervals out;
+  for (const auto& iv : window.intervals) out.emplace_back(iv.low, iv.high);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 Standing standing(const ps::SpeciesWindow& window, PredictionLevel level, double gamma) {
-  const auto intervals = level_intervals(window, level);
+  return standing_in(level_intervals(window, level), gamma);
+}
+
+Standing standing_in(const GammaIntervals& intervals, double gamma) {
   for (const auto& [low, high] : intervals)
     if (gamma > low && gamma < high) return Standing::InPS;
   if (!intervals.empty() && gamma >= intervals.back().second) return Standing::Above;
@@ -56,11 +69,17 @@ Standing standing(const ps::SpeciesWindow& window, PredictionLevel level, double
 }
 
 ps::Region region_at(const ps::WindowMapPoint& point, PredictionLevel level, double gamma) {
-  if (point.species.empty()) return ps::Region::None;
-  const bool first = standing(point.species.front(), level, gamma) == Standing::InPS;
+  std::vector<Standing> species;
+  for (const auto& w : point.species) species.push_back(standing(w, level, gamma));
+  return region_of(species);
+}
+
+ps::Region region_of(const std::vector<Standing>& species) {
+  if (species.empty()) return ps::Region::None;
+  const bool first = species.front() == Standing::InPS;
   bool all = first, any_other = false;
-  for (std::size_t i = 1; i < point.species.size(); ++i) {
-    const bool in = standing(point.species[i], level, gamma) == Standing::InPS;
+  for (std::size_t i = 1; i < species.size(); ++i) {
+    const bool in = species[i] == Standing::InPS;
     all = all && in;
     any_other = any_other || in;
   }
@@ -91,9 +110,15 @@ Expected strict_rule(const std::vector<Standing>& species) {
 }
 
 double boundary_distance(const ps::WindowMapPoint& point, PredictionLevel level, double gamma) {
+  std::vector<GammaIntervals> species;
+  for (const auto& w : point.species) species.push_back(level_intervals(w, level));
+  return boundary_distance_of(species, gamma);
+}
+
+double boundary_distance_of(const std::vector<GammaIntervals>& species, double gamma) {
   double best = core::kInf;
-  for (const auto& w : point.species)
-    for (const auto& [low, high] : level_intervals(w, level))
+  for (const auto& intervals : species)
+    for (const auto& [low, high] : intervals)
       best = std::min({best, std::abs(gamma - low), std::abs(gamma - high)});
   return best;
 }

@@ -11,27 +11,42 @@
 #include <string>
 #include <vector>
 
+#include "syncseg/ps_analysis/basin.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
 #include "syncseg/ps_analysis/window_map.hpp"
 
 namespace syncseg::tools {
 
-/// The prediction's levels: the stable interval, the unique period-1 intervals, and the
-/// closed forms (Γ_min fold to Γ_max pitchfork).
-enum class PredictionLevel : std::uint8_t { Stable, UniquePeriod1, ClosedForm };
+/// The prediction's levels: the stable interval, the unique period-1 intervals, the unique
+/// attractor (ps::unique_attractor_window, inside the unique intervals) and the closed forms
+/// (Γ_min fold to Γ_max pitchfork).
+enum class PredictionLevel : std::uint8_t { Stable, UniquePeriod1, Attractor, ClosedForm };
 inline constexpr PredictionLevel kPredictionLevels[] = {PredictionLevel::Stable, PredictionLevel::UniquePeriod1,
-                                                        PredictionLevel::ClosedForm};
-const char* level_code(PredictionLevel level) noexcept;  ///< "stable", "unique", "closed" (CSV column suffixes)
+                                                        PredictionLevel::Attractor, PredictionLevel::ClosedForm};
+/// "stable", "unique", "attractor", "closed" (CSV column suffixes)
+const char* level_code(PredictionLevel level) noexcept;
 const char* level_text(PredictionLevel level) noexcept;
 
-/// One species' window(s) at one level, as Γ intervals (open), ordered by Γ.
-std::vector<std::pair<double, double>> level_intervals(const ps::SpeciesWindow& window, PredictionLevel level);
+/// Γ intervals (open), ordered by Γ.
+using GammaIntervals = std::vector<std::pair<double, double>>;
+
+/// One species' window(s) at one level, as Γ intervals (open), ordered by Γ. The window map
+/// holds no attractor level: for PredictionLevel::Attractor use attractor_intervals.
+GammaIntervals level_intervals(const ps::SpeciesWindow& window, PredictionLevel level);
+/// The unique-attractor level's intervals, ordered by Γ.
+GammaIntervals attractor_intervals(const ps::AttractorWindow& window);
 
 /// Where Γ stands against one species' window(s): inside one; above the top of the last
 /// (past Γ_max: bifurcated); or elsewhere (below the window, between two unique intervals,
 /// or no window at all).
 enum class Standing : std::uint8_t { InPS, Above, Outside };
 Standing standing(const ps::SpeciesWindow& window, PredictionLevel level, double gamma);
+/// Where Γ stands against one species' intervals.
+Standing standing_in(const GammaIntervals& intervals, double gamma);
+/// The region from each species' standing (the first species is the prediction's first).
+ps::Region region_of(const std::vector<Standing>& species);
+/// The distance in Γ to the nearest end of any species' intervals (+infinity without any).
+double boundary_distance_of(const std::vector<GammaIntervals>& species, double gamma);
 
 /// The region (which species are in PS) at one level: ps::classify generalised to the levels.
 ps::Region region_at(const ps::WindowMapPoint& point, PredictionLevel level, double gamma);
