@@ -52,11 +52,11 @@ add_dependencies(tools_phase_diagram_test syncseg)
 syncseg_add_test(tools_phase_diagram_records_test SOURCES tools_phase_diagram_records_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_records_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_records_test syncseg)
-
+# phase-diagram's grid axes of area fraction and H, end to end (against `syncseg window --H`).
 syncseg_add_test(tools_phase_diagram_axes_test SOURCES tools_phase_diagram_axes_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_axes_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_axes_test syncseg)
-
+# The reduced sweep of simulation against the prediction (long: Release CI only).
 syncseg_add_test(tools_phase_diagram_regression_test SOURCES tools_phase_diagram_regression_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_regression_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_regression_test syncseg)

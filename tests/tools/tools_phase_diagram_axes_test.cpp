@@ -88,14 +88,15 @@ TEST_CASE("phase-diagram axes: bad grid.gaps and grid.area_fractions elements ar
   };
   const std::vector<Case> cases = {
       // H < 1 keeps one layer (edmd's limit), as system.H is checked.
-      {"gaps = [0.5, 1.5]", "grid.gaps[1]"},
+      {"gaps = [0.5, 1.5]", "key 'grid.gaps' element 2 = 1.5 is out of range: allowed (0, 1)"},
       {"gaps = []", "key 'grid.gaps' is empty"},
       {"gaps = [0.5, -1]", "key 'grid.gaps' element 2 = -1 is out of range"},
       // 0.95 x 4 x 64 / pi = 77 beads: more than the floor(L)^2 = 64 cells of L = 8 hold.
-      {"area_fractions = [0.5, 0.95]", "grid.area_fractions[1]"},
+      {"area_fractions = [0.5, 0.95]",
+       "key 'grid.area_fractions' element 2 = 0.95 is out of range: allowed at most floor(L)^2 = 64 beads"},
       {"area_fractions = [1.2]", "key 'grid.area_fractions' element 1 = 1.2 is out of range"},
       // Fewer than one bead.
-      {"area_fractions = [0.5, 0.001]", "grid.area_fractions[1]"},
+      {"area_fractions = [0.5, 0.001]", "key 'grid.area_fractions' element 2 = 0.001 is out of range"},
   };
   for (const auto& c : cases) {
     INFO(c.grid);
@@ -114,7 +115,10 @@ TEST_CASE("phase-diagram axes: bad grid.gaps and grid.area_fractions elements ar
 TEST_CASE("phase-diagram axes: each gap's prediction is syncseg window's at that H, attractor level included",
           "[tools][cli]") {
   Workspace ws("phase_axes_gaps");
-  std::string scene = kTinyScene;
+  // A coarse attractor search (seconds, not tens of them), the same in both scenes.
+  const std::string attractor =
+      "[attractor]\nvelocity_samples = 2\nphase_samples = 2\nprobe_step = 0.01\nresolution = 0.002\n";
+  std::string scene = kTinyScene + attractor;
   scene.replace(scene.find("[grid]\n") + 7, 0, "gaps = [0.7, 0.5]\n");
   ws.write("gaps.toml", scene);
   const auto r = ws.run("phase-diagram gaps.toml -q --no-figures --jobs 2 --attractor");
@@ -129,12 +133,13 @@ TEST_CASE("phase-diagram axes: each gap's prediction is syncseg window's at that
   CHECK(run_gaps == std::set<std::string>{"0.5", "0.7"});
   // The same species and [window], [attractor] defaults in a window scene: the levels at each H.
   ws.write("w.toml", "name = \"w\"\n[drive]\nfrequency = 50\n[species.A]\nrestitution = 0.5\n[species.B]\n"
-                     "restitution = 0.8\n");
+                     "restitution = 0.8\n" + attractor);
   for (const std::string h : {"0.5", "0.7"}) {
     INFO("H = " << h);
     const auto w = ws.run("window w.toml -q --csv --H " + h + " --out w" + h);
     REQUIRE(w.status == 0);
     const auto ends = csv_table(ws.dir() / ("w" + h) / "windows.csv");
+    CHECK_FALSE(window_intervals(ends, "A", "attractor").empty());  // the level is there to compare
     int checked = 0;
     for (const auto& pt : points) {
       if (pt.at("H") != h) continue;

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -190,4 +191,40 @@ TEST_CASE("prediction: the best tau1/tau2 threshold and its accuracy", "[tools][
   CHECK(none_below.accuracy == 1.0);
   CHECK(none_below.threshold == 1.0);
   CHECK(std::isnan(best_threshold({}, {}).accuracy));
+}
+
+TEST_CASE("prediction: the unique-attractor level, from chosen attractor intervals", "[tools][prediction]") {
+  // A: two attractor intervals with a hole (given out of order); B: none.
+  ps::AttractorWindow a, b;
+  a.intervals.push_back({0.15, 0.25, 5e-4, "", ""});
+  a.intervals.push_back({0.06, 0.10, 5e-4, "", ""});
+  const GammaIntervals ia = attractor_intervals(a), ib = attractor_intervals(b);
+  REQUIRE(ia.size() == 2);
+  CHECK(ia.front().first == 0.06);  // ordered by Γ
+  CHECK(ib.empty());
+  CHECK(standing_in(ia, 0.08) == Standing::InPS);
+  CHECK(standing_in(ia, 0.12) == Standing::Outside);  // the hole is not the gray band
+  CHECK(standing_in(ia, 0.30) == Standing::Above);
+  CHECK(standing_in(ib, 0.08) == Standing::Outside);
+  CHECK(region_of({standing_in(ia, 0.08), standing_in(ib, 0.08)}) == ps::Region::FirstOnly);
+  CHECK(region_of({standing_in(ib, 0.08), standing_in(ia, 0.08)}) == ps::Region::OtherOnly);
+  CHECK(region_of({standing_in(ia, 0.08), standing_in(ia, 0.2)}) == ps::Region::AllPS);
+  CHECK(region_of({standing_in(ia, 0.12), standing_in(ib, 0.12)}) == ps::Region::None);
+  constexpr double kRounding = 1e-15;  // one subtraction of values ~0.1
+  CHECK(boundary_distance_of({ia, ib}, 0.12) == Approx(0.02).margin(kRounding));  // to A's 0.10
+  CHECK(boundary_distance_of({ib}, 0.12) == std::numeric_limits<double>::infinity());
+  // The map's levels are the same functions of their intervals.
+  const ps::WindowMapPoint p = two_species();
+  for (const double gamma : {0.03, 0.1, 0.21, 0.25, 0.35})
+    for (const PredictionLevel level : {PredictionLevel::Stable, PredictionLevel::UniquePeriod1,
+                                        PredictionLevel::ClosedForm}) {
+      std::vector<GammaIntervals> intervals;
+      std::vector<Standing> s;
+      for (const auto& w : p.species) {
+        intervals.push_back(level_intervals(w, level));
+        s.push_back(standing_in(intervals.back(), gamma));
+      }
+      CHECK(region_of(s) == region_at(p, level, gamma));
+      CHECK(boundary_distance_of(intervals, gamma) == boundary_distance(p, level, gamma));
+    }
 }

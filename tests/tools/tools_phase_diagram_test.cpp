@@ -370,11 +370,17 @@ TEST_CASE("phase-diagram: an early-stopped run ends where the replay of the full
   std::map<std::string, std::pair<std::vector<double>, std::vector<std::uint8_t>>> history;
   const auto rows = data_rows(read_all(ws.dir() / "full/phase_diagram_history.csv"));
   REQUIRE(rows.size() > 1);
+  const auto header = syncseg::tools::split(rows[0], ',');
+  const auto index = [&](const char* name) {
+    return std::size_t(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t time_at = index("time"), segregated_at = index("segregated");
+  REQUIRE(segregated_at < header.size());
   for (std::size_t k = 1; k < rows.size(); ++k) {
     const auto f = syncseg::tools::split(rows[k], ',');
     auto& h = history[f[0] + "," + f[1]];
-    h.first.push_back(std::stod(f[4]));
-    h.second.push_back(std::uint8_t(std::stoi(f[6])));
+    h.first.push_back(std::stod(f[time_at]));
+    h.second.push_back(std::uint8_t(std::stoi(f[segregated_at])));
   }
   const std::string runs = read_all(ws.dir() / "early/phase_diagram_runs.csv");
   const auto stopped = column(runs, "stopped_early"), t_end = column(runs, "t_end"), seg = column(runs, "segregated");

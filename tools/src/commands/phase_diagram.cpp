@@ -949,6 +949,12 @@ void read_bilayers(const SceneDocument& doc, Sweep& sweep) {
       if (beads < 1.0)
         doc.fail_out_of_range(key, format_number(given[i]),
                               fmt::format("an area fraction of at least one bead in L = {}", format_number(system.box)));
+      // edmd's own limit, said in φ (its message would give the bead count as the value).
+      const double cells = std::floor(system.box) * std::floor(system.box);
+      if (beads > cells)
+        doc.fail_out_of_range(key, format_number(given[i]),
+                              fmt::format("at most floor(L)^2 = {} beads in L = {} (this is {})", cells,
+                                          format_number(system.box), beads));
       edmd::SystemParams p = with_beads(system, std::int64_t(beads));
       for (std::size_t s = 0; s < p.counts.size(); ++s)
         if (p.counts[s] < 1)
