@@ -1,7 +1,7 @@
 // `syncseg phase-diagram`'s grid axes beyond (f, Γ), end to end: grid.gaps gives per-H
 // predictions equal to `syncseg window --H <h>`'s (unique period-1 and unique-attractor
-// levels); grid.area_fractions gives runs of the rounded bead counts; bad list elements are
-// refused naming the element; a checkpoint of a sweep without the axes is reused whole by
+// levels); grid.area_fractions gives runs of the rounded bead counts (bad list elements:
+// tools_phase_diagram_test's bad scenes); a checkpoint of a sweep without the axes is reused whole by
 // the same scene, and for the system's own H given as an axis.
 
 #include <catch2/catch.hpp>
@@ -23,7 +23,6 @@
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using syncseg_test::data_rows;
-using syncseg_test::lines_of;
 using syncseg_test::read_all;
 using syncseg_test::Workspace;
 
@@ -79,38 +78,6 @@ std::string region_code(bool a, bool b) {
 }
 
 }  // namespace
-
-TEST_CASE("phase-diagram axes: bad grid.gaps and grid.area_fractions elements are refused naming the element",
-          "[tools][cli]") {
-  Workspace ws("phase_axes_bad");
-  struct Case {
-    std::string grid, message;
-  };
-  const std::vector<Case> cases = {
-      // H < 1 keeps one layer (edmd's limit), as system.H is checked.
-      {"gaps = [0.5, 1.5]", "key 'grid.gaps' element 2 = 1.5 is out of range: allowed (0, 1)"},
-      {"gaps = []", "key 'grid.gaps' is empty"},
-      {"gaps = [0.5, -1]", "key 'grid.gaps' element 2 = -1 is out of range"},
-      // 0.95 x 4 x 64 / pi = 77 beads: more than the floor(L)^2 = 64 cells of L = 8 hold.
-      {"area_fractions = [0.5, 0.95]",
-       "key 'grid.area_fractions' element 2 = 0.95 is out of range: allowed at most floor(L)^2 = 64 beads"},
-      {"area_fractions = [1.2]", "key 'grid.area_fractions' element 1 = 1.2 is out of range"},
-      // Fewer than one bead.
-      {"area_fractions = [0.5, 0.001]", "key 'grid.area_fractions' element 2 = 0.001 is out of range"},
-  };
-  for (const auto& c : cases) {
-    INFO(c.grid);
-    std::string scene = kTinyScene;
-    scene.replace(scene.find("[grid]\n") + 7, 0, c.grid + "\n");
-    scene.replace(scene.find("dir = \"results\""), 15, "dir = \"never\"");
-    ws.write("bad.toml", scene);
-    const auto r = ws.run("phase-diagram bad.toml -q --no-figures");
-    CHECK(r.status == 2);
-    CHECK_THAT(r.err, Contains(c.message));
-    CHECK(lines_of(r.err).size() == 1);
-    CHECK_FALSE(fs::exists(ws.dir() / "never"));
-  }
-}
 
 TEST_CASE("phase-diagram axes: each gap's prediction is syncseg window's at that H, attractor level included",
           "[tools][cli]") {

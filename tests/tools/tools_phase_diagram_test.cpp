@@ -98,6 +98,14 @@ TEST_CASE("phase-diagram: bad scenes and flags are refused with the key, and not
       // A species without beads makes every verdict "mixed".
       {"[species.A]\nbeads = 64\n[species.B]\nbeads = 0\n", "", "species B has no beads"},
       {"", "--beads 1", "species B has no beads (system.beads = 1)"},
+      // The grid's bilayer axes: each element checked as system.H and system.beads are.
+      {"[grid]\ngaps = [0.5, 1.5]\n", "", "key 'grid.gaps' element 2 = 1.5 is out of range: allowed (0, 1)"},
+      {"[grid]\ngaps = []\n", "", "key 'grid.gaps' is empty"},
+      {"[grid]\narea_fractions = [1.2]\n", "", "key 'grid.area_fractions' element 1 = 1.2 is out of range"},
+      // 0.95 x 4 x 60^2 / pi = 4354 beads: more than the floor(L)^2 = 3600 cells of L = 60 hold.
+      {"[grid]\narea_fractions = [0.5, 0.95]\n", "",
+       "key 'grid.area_fractions' element 2 = 0.95 is out of range: allowed at most floor(L)^2 = 3600 beads"},
+      {"[grid]\narea_fractions = [0.5, 1e-4]\n", "", "key 'grid.area_fractions' element 2 = 0.0001 is out of range"},
       {"[grid]\nfrequencies = [50]\namplitudes = [0.1]\n[run]\nruns = 1000\n[observe.figure]\ngamma_max = 0.05\n", "",
        "observe.figure.gamma_max"},
   };
