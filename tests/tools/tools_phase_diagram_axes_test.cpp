@@ -6,19 +6,20 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
 #include <string>
 #include <vector>
 
-#include "cli_workspace.hpp"
-#include "csv_table.hpp"
 #include <fmt/format.h>
 
-#include "syncseg/tools/cli/text.hpp"
+#include "cli_workspace.hpp"
+#include "csv_table.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
