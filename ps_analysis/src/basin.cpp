@@ -156,9 +156,14 @@ std::string AttractorWindow::report() const {
   return out.str();
 }
 
+AttractorScanStopped::AttractorScanStopped(int checks)
+    : std::runtime_error("the unique-attractor scan was stopped after " + std::to_string(checks) + " basin checks"),
+      basin_checks(checks) {}
+
 AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowReport& windows,
                                         const BasinOptions& basin, double probe_step, double resolution,
-                                        const std::function<void(double)>& progress) {
+                                        const std::function<void(double)>& progress,
+                                        const std::atomic<bool>* stop) {
   basin.validate();
   core::require_positive("attractor.probe_step", probe_step);
   core::require_positive("attractor.resolution", resolution);
@@ -179,6 +184,7 @@ AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowR
 
   // The basin check at Γ: the unique stable admissible orbit there is the primary one.
   auto check = [&](double gamma, std::string& why) {
+    if (stop && stop->load(std::memory_order_relaxed)) throw AttractorScanStopped(out.basin_checks);
     ++out.basin_checks;
     const OrbitSet set = all_orbits(params, gamma);
     const OrbitInfo* primary = nullptr;

@@ -3,6 +3,7 @@
 // Each classification is confirmed independently with core's engine.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -299,5 +300,48 @@ TEST_CASE("the attractor scan reports its progress: once per probe, rising to 1,
   for (std::size_t k = 0; k < with.intervals.size(); ++k) {
     CHECK(with.intervals[k].low == without.intervals[k].low);
     CHECK(with.intervals[k].high == without.intervals[k].high);
+  }
+}
+
+TEST_CASE("the attractor scan stops at its next basin check once its stop flag is raised") {
+  const OrbitParams p = species_a();
+  const WindowReport r = find_windows(p);
+  REQUIRE_FALSE(r.unique.empty());
+  BasinOptions coarse;  // few samples: this checks where the scan stops, not the basin
+  coarse.velocity_samples = 3;
+  coarse.phase_samples = 4;
+  const double probe_step = 0.05, resolution = 0.01;
+  std::atomic<bool> stop{true};
+  SECTION("raised before the call: no basin check is made") {
+    try {
+      unique_attractor_window(p, r, coarse, probe_step, resolution, {}, &stop);
+      FAIL("the scan ran to its end with its stop flag raised");
+    } catch (const AttractorScanStopped& e) {
+      CHECK(e.basin_checks == 0);
+    }
+  }
+  SECTION("raised after the second probe: exactly two checks are made") {
+    stop = false;
+    const int stop_after = 2;
+    int probes = 0;
+    try {
+      unique_attractor_window(p, r, coarse, probe_step, resolution,
+                              [&](double) { if (++probes == stop_after) stop = true; }, &stop);
+      FAIL("the scan ran to its end with its stop flag raised");
+    } catch (const AttractorScanStopped& e) {
+      CHECK(e.basin_checks == stop_after);
+      CHECK(probes == stop_after);
+    }
+  }
+  SECTION("never raised: the result is the one without a flag") {
+    stop = false;
+    const AttractorWindow with = unique_attractor_window(p, r, coarse, probe_step, resolution, {}, &stop);
+    const AttractorWindow without = unique_attractor_window(p, r, coarse, probe_step, resolution);
+    CHECK(with.basin_checks == without.basin_checks);
+    REQUIRE(with.intervals.size() == without.intervals.size());
+    for (std::size_t k = 0; k < with.intervals.size(); ++k) {
+      CHECK(with.intervals[k].low == without.intervals[k].low);
+      CHECK(with.intervals[k].high == without.intervals[k].high);
+    }
   }
 }

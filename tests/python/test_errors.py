@@ -1,21 +1,69 @@
 # Bad input raises ValueError with the message `syncseg` prints: the same key, value and
-# allowed range, the Python keyword standing where the CLI names its flag.
+# allowed range, the Python keyword standing where the CLI names its flag. Each function
+# reads its keywords through its subcommand's scene schema (closed_forms: windows-map's).
 import pytest
 
 import syncseg
 
 
-@pytest.mark.parametrize("keyword, flag, value", [("H", "--H", -1), ("eps", "--eps", 1.5), ("f", "--f", 0),
-                                                   ("g", "--g", -980)])
-def test_window_value_error_is_the_cli_message(cli, keyword, flag, value):
-    with pytest.raises(ValueError) as raised:
-        syncseg.window(**{keyword: value}, attractor=False)
-    done = cli("window", "-q", "--no-attractor", flag, value, check=False)
+def assert_same_message(raised, done, keyword):
+    """The ValueError's text is the CLI's stderr line, the keyword standing where the CLI names its flag."""
     assert done.returncode == 2
     cli_origin, cli_text = done.stderr.strip().split(": ", 1)
     ours_origin, ours_text = str(raised.value).split(": ", 1)
     assert ours_text == cli_text
-    assert ours_origin == keyword and cli_origin.lstrip("-") in (keyword, "frequency")
+    assert ours_origin == keyword and cli_origin.startswith("--")
+
+
+# Each case: the keyword and its value, then the CLI's flag and its value (a wrong type is
+# a value the flag's key does not take: a word for a number, 1.5 for an integer).
+@pytest.mark.parametrize("keyword, value, flag, flag_value", [
+    ("H", -1, "--H", -1), ("eps", 1.5, "--eps", 1.5), ("f", 0, "--f", 0), ("g", -980, "--g", -980),
+    ("H", "abc", "--H", "abc"), ("eps", "x", "--eps", "x")])
+def test_window_value_error_is_the_cli_message(cli, keyword, value, flag, flag_value):
+    with pytest.raises(ValueError) as raised:
+        syncseg.window(**{keyword: value}, attractor=False)
+    assert_same_message(raised, cli("window", "-q", "--no-attractor", flag, flag_value, check=False), keyword)
+
+
+@pytest.mark.parametrize("keyword, value, flag, flag_value", [
+    ("gamma", -1, "--gamma", -1), ("eps", 1.0, "--eps", 1.0), ("H", "abc", "--H", "abc"),
+    ("grid", 1.5, "--grid", 1.5), ("grid", 3, "--grid", 3)])
+def test_orbit_value_error_is_the_cli_message(cli, keyword, value, flag, flag_value):
+    arguments = {"gamma": 0.1, keyword: value}
+    with pytest.raises(ValueError) as raised:
+        syncseg.orbit(**arguments)
+    gamma = ["--gamma", 0.1] if keyword != "gamma" else []
+    assert_same_message(raised, cli("orbit", *gamma, flag, flag_value, check=False), keyword)
+
+
+@pytest.mark.parametrize("keyword, value, flag, flag_value", [
+    ("H", -1, "--H", -1), ("eps", [1.5], "--eps", 1.5), ("values", [50.0, "abc"], "--values", "50,abc"),
+    ("values", [-50.0], "--values", -50), ("axis", "colour", "--axis", "colour"), ("H", "abc", "--H", "abc")])
+def test_window_map_value_error_is_the_cli_message(cli, keyword, value, flag, flag_value):
+    arguments = {"values": [50.0], "eps": [0.5], "species": ["A"], keyword: value}
+    with pytest.raises(ValueError) as raised:
+        syncseg.window_map(**arguments)
+    flags = ["--values", 50] if keyword != "values" else []
+    assert_same_message(raised, cli("windows-map", "-q", *flags, flag, flag_value, check=False), keyword)
+
+
+@pytest.mark.parametrize("keyword, value, flag, flag_value", [
+    ("eps", 1.0, "--eps", 1.0), ("H", -1, "--H", -1), ("H", "abc", "--H", "abc"), ("eps", "x", "--eps", "x")])
+def test_closed_forms_value_error_is_the_windows_map_message(cli, keyword, value, flag, flag_value):
+    with pytest.raises(ValueError) as raised:
+        syncseg.closed_forms(**{keyword: value})
+    assert_same_message(raised, cli("windows-map", "-q", "--values", 50, flag, flag_value, check=False), keyword)
+
+
+@pytest.mark.parametrize("keyword, value, flag, flag_value", [
+    ("gamma", -1, "--gamma", -1), ("eps", [1.5], "--eps", 1.5), ("beads", 0, "--beads", 0),
+    ("beads", 1.5, "--beads", 1.5), ("recorded_periods", "ten", "--periods", "ten"),
+    ("initial_speed", -1, "--speed", -1), ("samples_per_period", -3, "--samples", -3)])
+def test_bounce_value_error_is_the_cli_message(cli, keyword, value, flag, flag_value):
+    with pytest.raises(ValueError) as raised:
+        syncseg.bounce(**{keyword: value})
+    assert_same_message(raised, cli("bounce", "-q", flag, flag_value, check=False), keyword)
 
 
 def test_a_bad_scene_is_the_cli_message(cli, tmp_path):
@@ -33,6 +81,8 @@ def test_library_parameter_errors_name_the_parameter():
         syncseg.closed_forms(eps=1.0)
     with pytest.raises(ValueError, match="axis"):
         syncseg.window_map([50.0], axis="colour")
+    with pytest.raises(ValueError, match="species = 2 names, eps = 1 values"):
+        syncseg.bounce(eps=[0.5], species=["A", "B"])
     with pytest.raises(ValueError):
         syncseg.Simulation(beads=[10, 10], eps=[0.5, 1.5], box=10)
     with pytest.raises(ValueError, match="observer"):

@@ -77,6 +77,23 @@ def test_ctrl_c_stops_a_window_map():
     assert "KeyboardInterrupt" in err
 
 
+def test_ctrl_c_stops_a_window_during_its_attractor_level():
+    # A probe step this fine makes the attractor level ~20000 basin checks, minutes of work: only
+    # stopping between two checks ends it within the timeout. The signal comes once levels 1 and
+    # 2 (~0.1 s) are done: the child says so from a thread, as the level starts.
+    code, err = interrupted("""
+        import threading, time, syncseg
+        def announce():
+            time.sleep(1.0)
+            print("started", flush=True)
+        threading.Thread(target=announce, daemon=True).start()
+        syncseg.window(probe_step=1e-6, resolution=1e-6)
+        print("finished")
+        """)
+    assert code != 0
+    assert "KeyboardInterrupt" in err
+
+
 def test_ctrl_c_stops_a_simulation_and_leaves_it_usable():
     code, err = interrupted("""
         import syncseg

@@ -10,6 +10,7 @@
 
 #include "common.hpp"
 #include "syncseg/core/ensemble.hpp"
+#include "syncseg/tools/scene/bounce_scene.hpp"
 
 namespace syncseg::python {
 namespace {
@@ -72,25 +73,35 @@ void register_bounce(py::module_& m) {
   const core::EnsembleSpec s0;
   m.def(
       "bounce",
-      [](double gamma, double f, double H, double g, const std::vector<double>& eps, const std::vector<std::string>& species,
-         std::int64_t beads, std::uint64_t seed, double initial_speed, std::int64_t transient_periods,
-         std::int64_t recorded_periods, std::int64_t samples_per_period) {
-        if (species.size() != eps.size())
+      [](py::object gamma, py::object f, py::object H, py::object g, py::object eps,
+         const std::vector<std::string>& species, py::object beads, py::object seed, py::object initial_speed,
+         py::object transient_periods, py::object recorded_periods, std::int64_t samples_per_period) {
+        // The keywords set `syncseg bounce`'s scene keys, as its flags do: its checks, its messages.
+        const std::size_t eps_count = py::len(eps);
+        if (species.size() != eps_count)
           throw py::value_error(fmt::format("species = {} names, eps = {} values: allowed one name per eps",
-                                            species.size(), eps.size()));
-        if (samples_per_period < 0)
-          throw py::value_error(fmt::format("samples_per_period = {} is out of range: allowed >= 0", samples_per_period));
-        core::EnsembleSpec spec;
-        spec.plates.drive.amplitude = gamma;
-        spec.plates.drive.frequency = f;
-        spec.plates.room = H;
-        spec.plates.gravity = g;
-        for (std::size_t k = 0; k < eps.size(); ++k) spec.species.push_back({species[k], eps[k], beads});
-        spec.seed = seed;
-        spec.initial_speed = initial_speed;
-        spec.transient_periods = transient_periods;
-        spec.recorded_periods = recorded_periods;
-        spec.validate();
+                                            species.size(), eps_count));
+        using Type = Keyword::Type;
+        tools::SceneDocument doc = tools::SceneDocument::empty();
+        std::size_t k = 0;
+        for (py::handle e : eps) {
+          const std::string name = species[k++];
+          doc.set("species." + name + ".restitution", number_keyword(e, "eps"), "eps");
+          set_keywords(doc, {{"species." + name + ".beads", "beads", beads, Type::Integer}});
+        }
+        set_keywords(doc, {{"drive.amplitude", "gamma", gamma},
+                           {"drive.frequency", "f", f},
+                           {"gap.H", "H", H},
+                           {"gravity", "g", g},
+                           {"initial.seed", "seed", seed, Type::Integer},
+                           {"initial.speed", "initial_speed", initial_speed},
+                           {"run.transient", "transient_periods", transient_periods, Type::Integer},
+                           {"run.periods", "recorded_periods", recorded_periods, Type::Integer}});
+        // 0: no altitudes (the CLI leaves [observe.altitude] out); otherwise its range.
+        if (samples_per_period != 0)
+          doc.set("observe.altitude.samples_per_period", samples_per_period, "samples_per_period");
+        doc.check(tools::bounce_scene_schema());
+        const core::EnsembleSpec spec = tools::read_bounce_ensemble(doc);
         Recorder recorder(spec, samples_per_period);
         core::EnsembleResult result;
         {
@@ -112,7 +123,9 @@ void register_bounce(py::module_& m) {
       "gamma: amplitude (bead diameters); f: frequency (1/time unit); H: room (bead diameters); g: gravity.\n"
       "Returns a dict: 'impacts' (arrays bead, species, time, phase (rad, [0, 2 pi)), plate (0 bottom, 1 top),\n"
       "v_before, v_after, plate_velocity), 'altitudes' (bead, time, z: samples_per_period a period),\n"
-      "'species', 'period'. Interruptible by Ctrl-C.",
+      "'species', 'period'. Interruptible by Ctrl-C. Raises ValueError with `syncseg bounce`'s message, the\n"
+      "keyword standing for the flag (recorded_periods: --periods, transient_periods: --transient,\n"
+      "initial_speed: --speed, samples_per_period: --samples).",
       py::arg("gamma") = s0.plates.drive.amplitude, py::arg("f") = s0.plates.drive.frequency,
       py::arg("H") = s0.plates.room, py::arg("g") = s0.plates.gravity, py::arg("eps") = std::vector<double>{0.5},
       py::arg("species") = std::vector<std::string>{"A"}, py::arg("beads") = 1, py::arg("seed") = s0.seed,

@@ -6,8 +6,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <cstddef>
+#include <functional>
+#include <initializer_list>
+#include <string>
+#include <string_view>
 #include <vector>
+
+#include "syncseg/tools/scene/scene_document.hpp"
 
 namespace syncseg::python {
 
@@ -18,6 +25,30 @@ namespace py = pybind11;
 /// which pybind11 raises again in Python (KeyboardInterrupt). Off the main thread Python
 /// runs no handlers, so this is then a no-op.
 void check_signals();
+
+/// For a library call that can only be stopped by a flag (ps::unique_attractor_window's
+/// `stop`): runs `work(stop)` on a worker thread while this thread, without the GIL, runs
+/// Python's signal handlers every few tens of milliseconds. A Ctrl-C raises `stop`, waits
+/// for `work` to return (the flag's own exception is dropped) and leaves as in
+/// check_signals. The worker is needed because only this thread may run the handlers.
+/// Call without the GIL.
+void run_stoppable(const std::function<void(const std::atomic<bool>& stop)>& work);
+
+/// A keyword that sets a scene key, read as the CLI reads the flag that sets it: a Number
+/// (int or float, numpy's too; not bool, not str), an Integer (an int, not 1.5), a Numbers
+/// list of them. Anything else is ValueError with the CLI's wording for a flag's value of the
+/// wrong type (tools::not_a_scene_number), the keyword standing for the flag; set_keywords
+/// then sets the key with the keyword as its origin, so the schema's messages name it too.
+struct Keyword {
+  enum class Type { Number, Integer, Numbers, Boolean, String };
+  std::string key;
+  const char* name;
+  py::handle value;
+  Type type = Type::Number;
+};
+void set_keywords(tools::SceneDocument& doc, std::initializer_list<Keyword> keywords);
+/// A Number keyword's value (the ValueError above when it is not one).
+double number_keyword(py::handle value, const char* name);
 
 /// A 1-D numpy array holding a copy of `values`.
 template <class T>

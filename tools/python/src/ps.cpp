@@ -1,7 +1,8 @@
 // The PS analysis (ps_analysis/): window() at the three levels, orbit(), window_map() and
-// closed_forms(). window() reads its keywords as `syncseg window` reads its scene keys (the
-// same schema, the same validation), so a bad value raises ValueError with the CLI's message,
-// the keyword standing where the CLI names its flag ("H: key 'gap.H' = -1 is out of range: ...").
+// closed_forms(). Each reads its keywords as its subcommand reads its scene keys (window:
+// `syncseg window`'s schema, orbit: `orbit`'s, window_map and closed_forms: `windows-map`'s;
+// the same validation), so a bad value raises ValueError with the CLI's message, the keyword
+// standing where the CLI names its flag ("H: key 'gap.H' = -1 is out of range: ...").
 
 #include <cmath>
 #include <limits>
@@ -14,6 +15,7 @@
 
 #include "common.hpp"
 #include "syncseg/core/constants.hpp"
+#include "syncseg/core/params.hpp"
 #include "syncseg/ps_analysis/basin.hpp"
 #include "syncseg/ps_analysis/closed_forms.hpp"
 #include "syncseg/ps_analysis/orbit_solver.hpp"
@@ -53,32 +55,34 @@ struct WindowResult {
 };
 
 struct WindowArgs {
-  double eps, H, f, g, gamma_low, gamma_high;
-  std::int64_t grid;
-  double max_gamma_step, parameter_tolerance;
+  py::object eps, H, f, g, gamma_low, gamma_high, grid, max_gamma_step, parameter_tolerance;
   bool attractor;
-  std::int64_t velocity_samples, phase_samples;
-  double probe_step, resolution;
+  py::object velocity_samples, phase_samples, probe_step, resolution;
 };
+
+using Type = Keyword::Type;
+
+/// The keywords every ps function shares with its subcommand's --eps (one species, A), --H, --f, --g.
+void set_physics(tools::SceneDocument& doc, py::handle eps, py::handle H, py::handle f, py::handle g) {
+  set_keywords(doc, {{"species.A.restitution", "eps", eps}, {"gap.H", "H", H}, {"drive.frequency", "f", f},
+                     {"gravity", "g", g}});
+}
 
 WindowResult find_window(const WindowArgs& a) {
   using tools::SceneDocument;
   SceneDocument doc = SceneDocument::empty();
   // Each keyword sets its scene key, as a flag of `syncseg window` does; messages name the keyword.
-  doc.set("species.A.restitution", a.eps, "eps");
-  doc.set("gap.H", a.H, "H");
-  doc.set("drive.frequency", a.f, "f");
-  doc.set("gravity", a.g, "g");
-  doc.set("window.gamma_low", a.gamma_low, "gamma_low");
-  doc.set("window.gamma_high", a.gamma_high, "gamma_high");
-  doc.set("window.grid", a.grid, "grid");
-  doc.set("window.max_gamma_step", a.max_gamma_step, "max_gamma_step");
-  doc.set("window.parameter_tolerance", a.parameter_tolerance, "parameter_tolerance");
+  set_physics(doc, a.eps, a.H, a.f, a.g);
+  set_keywords(doc, {{"window.gamma_low", "gamma_low", a.gamma_low},
+                     {"window.gamma_high", "gamma_high", a.gamma_high},
+                     {"window.grid", "grid", a.grid, Type::Integer},
+                     {"window.max_gamma_step", "max_gamma_step", a.max_gamma_step},
+                     {"window.parameter_tolerance", "parameter_tolerance", a.parameter_tolerance},
+                     {"attractor.velocity_samples", "velocity_samples", a.velocity_samples, Type::Integer},
+                     {"attractor.phase_samples", "phase_samples", a.phase_samples, Type::Integer},
+                     {"attractor.probe_step", "probe_step", a.probe_step},
+                     {"attractor.resolution", "resolution", a.resolution}});
   doc.set("attractor.enabled", a.attractor, "attractor");
-  doc.set("attractor.velocity_samples", a.velocity_samples, "velocity_samples");
-  doc.set("attractor.phase_samples", a.phase_samples, "phase_samples");
-  doc.set("attractor.probe_step", a.probe_step, "probe_step");
-  doc.set("attractor.resolution", a.resolution, "resolution");
   doc.check(tools::window_scene_schema());
   const ps::OrbitParams base = tools::read_orbit_params(doc);
   const auto species = tools::read_ps_species(doc, base);
@@ -93,29 +97,31 @@ WindowResult find_window(const WindowArgs& a) {
   r.windows = ps::find_windows(r.params, options);
   check_signals();
   if (attractor.enabled) {
-    r.attractor = r.windows.unique.empty()
-                      ? ps::AttractorWindow{}
-                      : ps::unique_attractor_window(r.params, r.windows, attractor.basin, attractor.probe_step,
-                                                    attractor.resolution);
-    check_signals();
+    if (r.windows.unique.empty()) r.attractor = ps::AttractorWindow{};
+    else  // a basin check at a time: the scan stops between two of them on Ctrl-C
+      run_stoppable([&](const std::atomic<bool>& stop) {
+        r.attractor = ps::unique_attractor_window(r.params, r.windows, attractor.basin, attractor.probe_step,
+                                                  attractor.resolution, {}, &stop);
+      });
   }
   return r;
 }
 
-ps::OrbitParams orbit_params(double eps, double H, double f, double g) {
-  const ps::OrbitParams p{.restitution = eps, .room = H, .frequency = f, .gravity = g};
-  p.validate();
-  return p;
+/// The axis as `syncseg windows-map` names it (axis.name: f, H, g, eps); ps's own names
+/// (frequency, gravity, restitution) are accepted too. Anything else is left for the schema to refuse.
+std::string cli_axis_name(const std::string& axis) {
+  if (axis == ps::to_string(ps::MapAxis::Frequency)) return "f";
+  if (axis == ps::to_string(ps::MapAxis::Gravity)) return "g";
+  if (axis == ps::to_string(ps::MapAxis::Restitution)) return "eps";
+  return axis;
 }
 
-ps::MapAxis parse_axis(const std::string& axis) {
-  for (auto a : {ps::MapAxis::Frequency, ps::MapAxis::Room, ps::MapAxis::Gravity, ps::MapAxis::Restitution})
-    if (axis == ps::to_string(a)) return a;
-  if (axis == "f") return ps::MapAxis::Frequency;
-  if (axis == "g") return ps::MapAxis::Gravity;
-  if (axis == "eps") return ps::MapAxis::Restitution;
-  throw py::value_error(fmt::format("axis = '{}' is not an axis: allowed frequency (f), H, gravity (g), restitution (eps)",
-                                    axis));
+/// closed_forms' eps and H through `syncseg windows-map`'s schema, for its messages.
+void check_closed_forms_keywords(py::handle eps, py::handle H) {
+  tools::SceneDocument doc = tools::SceneDocument::empty();
+  set_keywords(doc, {{"species.A.restitution", "eps", eps}, {"gap.H", "H", H}});
+  doc.check(tools::windows_map_scene_schema());
+  (void)tools::read_ps_species(doc, tools::read_orbit_params(doc));
 }
 
 /// ps::window_map's result, with each quantity as a (species x points) array.
@@ -235,16 +241,16 @@ void register_ps(py::module_& m) {
   }();
   m.def(
       "window",
-      [](double eps, double H, double f, double g, double gamma_low, double gamma_high, std::int64_t grid,
-         double max_gamma_step, double parameter_tolerance, bool attractor, std::int64_t velocity_samples,
-         std::int64_t phase_samples, double probe_step, double resolution) {
+      [](py::object eps, py::object H, py::object f, py::object g, py::object gamma_low, py::object gamma_high,
+         py::object grid, py::object max_gamma_step, py::object parameter_tolerance, bool attractor,
+         py::object velocity_samples, py::object phase_samples, py::object probe_step, py::object resolution) {
         return find_window({eps, H, f, g, gamma_low, gamma_high, grid, max_gamma_step, parameter_tolerance, attractor,
                             velocity_samples, phase_samples, probe_step, resolution});
       },
       "The PS windows in Gamma of one species, as `syncseg window` computes them: level 1 `stable` and level 2\n"
       "`unique` (each end a root of its boundary condition, with its mechanism, orbit, multipliers and error\n"
       "bound), level 3 `attractor` (a bisected basin check, when attractor=True: ~2 s at the paper's\n"
-      "parameters; Ctrl-C is seen after it), and the closed forms.\n\n"
+      "parameters; Ctrl-C stops it between two basin checks), and the closed forms.\n\n"
       "eps: bead-plate restitution in [0, 1); H: room h - 1 (bead diameters); f: drive frequency (1/time\n"
       "unit); g: gravity (bead diameters / time unit^2); gamma_low, gamma_high: the searched Gamma range\n"
       "(bead diameters); grid, max_gamma_step, parameter_tolerance (periods): the scan (ps::WindowOptions);\n"
@@ -279,18 +285,27 @@ void register_ps(py::module_& m) {
   const ps::OrbitSolverOptions o0;
   m.def(
       "orbit",
-      [](double gamma, double eps, double H, double f, double g, int grid, double time_tolerance, double edge,
-         bool polish) {
-        const ps::OrbitParams p = orbit_params(eps, H, f, g);
-        const ps::OrbitSolverOptions o{.grid = grid, .time_tolerance = time_tolerance, .edge = edge, .polish = polish};
-        o.validate();
+      [](py::object gamma, py::object eps, py::object H, py::object f, py::object g, py::object grid,
+         py::object time_tolerance, py::object edge, bool polish) {
+        // The keywords set `syncseg orbit`'s scene keys, as its flags do: its checks, its messages.
+        tools::SceneDocument doc = tools::SceneDocument::empty();
+        set_physics(doc, eps, H, f, g);
+        set_keywords(doc, {{"drive.amplitude", "gamma", gamma},
+                           {"solver.grid", "grid", grid, Type::Integer},
+                           {"solver.time_tolerance", "time_tolerance", time_tolerance},
+                           {"solver.edge", "edge", edge}});
+        doc.set("solver.polish", polish, "polish");
+        doc.check(tools::orbit_scene_schema());
+        const tools::OrbitScene scene = tools::read_orbit_scene(doc);
+        const ps::OrbitParams p = tools::with_restitution(scene.base, scene.species.front().restitution);
         py::gil_scoped_release release;
-        return ps::all_orbits(p, gamma, o);
+        return ps::all_orbits(p, scene.gamma, scene.options);
       },
       "Every period-1 orbit at amplitude gamma (bead diameters), admissible or not (ps::all_orbits).\n"
       "eps: bead-plate restitution in [0, 1); H: room (bead diameters); f: frequency (1/time unit); g: gravity;\n"
       "grid: T1 samples over a period; time_tolerance: bracket on T1 (periods); edge: T1 searched in\n"
-      "[edge, 1 - edge] periods; polish: check each orbit with GSL's multiroot solver.",
+      "[edge, 1 - edge] periods; polish: check each orbit with GSL's multiroot solver.\n"
+      "Raises ValueError with `syncseg orbit`'s message, the keyword standing for the flag.",
       py::arg("gamma"), py::arg("eps") = p0.restitution, py::arg("H") = p0.room, py::arg("f") = p0.frequency,
       py::arg("g") = p0.gravity, py::arg("grid") = o0.grid, py::arg("time_tolerance") = o0.time_tolerance,
       py::arg("edge") = o0.edge, py::arg("polish") = o0.polish);
@@ -332,39 +347,62 @@ void register_ps(py::module_& m) {
 
   m.def(
       "window_map",
-      [](const std::vector<double>& values, const std::string& axis, const std::vector<double>& eps,
-         const std::vector<std::string>& species, double H, double f, double g, double gamma_low, double gamma_high,
-         int grid) {
-        if (species.size() != eps.size())
+      [](py::object values, const std::string& axis, py::object eps, const std::vector<std::string>& species,
+         py::object H, py::object f, py::object g, py::object gamma_low, py::object gamma_high, py::object grid) {
+        // The keywords set `syncseg windows-map`'s scene keys, as its flags do (values: --values).
+        const std::size_t eps_count = py::len(eps);
+        if (species.size() != eps_count)
           throw py::value_error(fmt::format("species = {} names, eps = {} values: allowed one name per eps",
-                                            species.size(), eps.size()));
-        const ps::OrbitParams base = orbit_params(ps::OrbitParams{}.restitution, H, f, g);
+                                            species.size(), eps_count));
+        tools::SceneDocument doc = tools::SceneDocument::empty();
+        std::size_t k = 0;
+        for (py::handle e : eps) doc.set("species." + species[k++] + ".restitution", number_keyword(e, "eps"), "eps");
+        set_keywords(doc, {{"axis.values", "values", values, Type::Numbers},
+                           {"gap.H", "H", H},
+                           {"drive.frequency", "f", f},
+                           {"gravity", "g", g},
+                           {"window.gamma_low", "gamma_low", gamma_low},
+                           {"window.gamma_high", "gamma_high", gamma_high},
+                           {"window.grid", "grid", grid, Type::Integer}});
+        doc.set("axis.spacing", std::string("list"), "values");
+        doc.set("axis.name", cli_axis_name(axis), "axis");
+        doc.check(tools::windows_map_scene_schema());
+        const tools::WindowsMapScene scene = tools::read_windows_map_scene(doc);
         std::vector<ps::SpeciesSpec> specs;
-        for (std::size_t k = 0; k < eps.size(); ++k) specs.push_back({species[k], eps[k]});
-        ps::WindowOptions o;
-        o.gamma_low = gamma_low;
-        o.gamma_high = gamma_high;
-        o.grid = grid;
-        o.validate();
-        const ps::MapAxis a = parse_axis(axis);
+        for (const auto& s : scene.species) specs.push_back({s.name, s.restitution});
+        // The values in the caller's order, repeats kept (the scene's are sorted): one point each.
+        const std::vector<double> points = values.cast<std::vector<double>>();
         py::gil_scoped_release release;
         // An exception thrown by the progress callback abandons the map (Ctrl-C).
-        return WindowMapResult{ps::window_map(base, specs, a, values, o, [](double) { check_signals(); })};
+        return WindowMapResult{
+            ps::window_map(scene.base, specs, scene.axis, points, scene.options, [](double) { check_signals(); })};
       },
       "The windows of each species (eps[k], named species[k]) at each of `values` on `axis`: frequency (f,\n"
       "1/time unit), H (bead diameters), gravity (g) or restitution (eps); the other parameters are H, f, g.\n"
       "Returns a WindowMap of (species x points) numpy arrays of Gamma (bead diameters), NaN where none.\n"
-      "Interruptible by Ctrl-C between window searches.",
+      "Interruptible by Ctrl-C between window searches. Raises ValueError with `syncseg windows-map`'s\n"
+      "message, the keyword standing for the flag (values: --values).",
       py::arg("values"), py::arg("axis") = "frequency", py::arg("eps") = std::vector<double>{0.5, 0.8},
       py::arg("species") = std::vector<std::string>{"A", "B"}, py::arg("H") = p0.room, py::arg("f") = p0.frequency,
       py::arg("g") = p0.gravity, py::arg("gamma_low") = w0.gamma_low, py::arg("gamma_high") = w0.gamma_high,
       py::arg("grid") = w0.grid);
 
   m.def(
-      "closed_forms", [](double eps, double H) { return ps::closed_form_window(eps, H); },
+      "closed_forms",
+      [](py::handle eps, py::handle H) {
+        // Core's check first: the call stays a microsecond (`syncseg bench python`); a value it
+        // refuses goes through `syncseg windows-map`'s schema for the CLI's message.
+        try {
+          return ps::closed_form_window(number_keyword(eps, "eps"), number_keyword(H, "H"));
+        } catch (const core::ParameterError&) {
+          check_closed_forms_keywords(eps, H);
+          throw;  // the schema took it: core's own message
+        }
+      },
       "The paper's closed-form window of the g = 0 model: Gamma_min = H/(2 sqrt(1+sigma^2)) (the fold) and\n"
       "Gamma_max = H sqrt(16 sigma^2 + pi^4)/(2 sigma (pi^2 - 4)) (the pitchfork), 2 sigma = pi(1+eps)/(1-eps).\n"
-      "eps in [0, 1); H > 0 (bead diameters); Gamma in bead diameters.",
+      "eps in [0, 1); H > 0 (bead diameters); Gamma in bead diameters. Raises ValueError with\n"
+      "`syncseg windows-map`'s message.",
       py::arg("eps") = p0.restitution,
       py::arg("H") = p0.room);
 }

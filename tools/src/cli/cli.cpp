@@ -56,10 +56,7 @@ std::string as_scene_number(const CLI::Option& option, const std::string& piece,
   const toml::node* value = parsed && parsed->size() == 1 ? parsed->get("v") : nullptr;
   if (value && value->is_integer()) return std::to_string(value->as_integer()->get());
   if (value && value->is_floating_point() && !integer) return fmt::format("{}", value->as_floating_point()->get());
-  // Worded as a scene's value is ("<origin>: ..."), the flag being the origin.
-  throw InputError(fmt::format("{}: {} is not {} as a scene file writes one (TOML's syntax, e.g. {})", flag, piece,
-                               integer ? "an integer" : "a number",
-                               integer ? "100, -3, 1_000, 0x10" : "50, -0.5, 1e3, 1_000, inf"));
+  throw not_a_scene_number(flag, piece, integer);
 }
 
 // What CLI11 lets through or words badly: an empty value ("--gamma ''" or "--gamma=") would
@@ -192,6 +189,13 @@ int run_app(CLI::App& app, int argc, const char* const* argv) {
     std::cerr << command_path(app) << ": internal error: " << one_line(e.what()) << std::endl;
     return int(ExitCode::RunFailed);
   }
+}
+
+InputError not_a_scene_number(const std::string& origin, const std::string& text, bool integer) {
+  // Worded as a scene's value is ("<origin>: ..."), the flag (or keyword) being the origin.
+  return InputError(fmt::format("{}: {} is not {} as a scene file writes one (TOML's syntax, e.g. {})", origin, text,
+                                integer ? "an integer" : "a number",
+                                integer ? "100, -3, 1_000, 0x10" : "50, -0.5, 1e3, 1_000, inf"));
 }
 
 }  // namespace syncseg::tools

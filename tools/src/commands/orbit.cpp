@@ -23,9 +23,6 @@
 #include "syncseg/tools/scene/ps_scene.hpp"
 
 namespace syncseg::tools {
-namespace {
-
-using Clock = std::chrono::steady_clock;
 
 const TableSpec& orbit_scene_schema() {
   static const TableSpec schema = [] {
@@ -47,6 +44,32 @@ const TableSpec& orbit_scene_schema() {
   }();
   return schema;
 }
+
+OrbitScene read_orbit_scene(const SceneDocument& doc) {
+  OrbitScene scene;
+  scene.base = read_orbit_params(doc);
+  scene.gamma = doc.number("drive.amplitude");
+  // Beyond 2^32 H the flight between the plates is not resolved in double precision: the
+  // family evaluations lose the gap in Γ's rounding (1e16 found no orbit and blamed the fold).
+  doc.validate_with([&] {
+    core::require_non_negative("drive.amplitude", scene.gamma);
+    core::require_resolved_gap(scene.gamma, scene.base.room);
+  });
+  scene.species = read_ps_species(doc, scene.base);
+  ps::OrbitSolverOptions& options = scene.options;
+  options.grid = int(doc.integer("solver.grid"));
+  options.time_tolerance = doc.number("solver.time_tolerance");
+  options.edge = doc.number("solver.edge");
+  options.polish = doc.boolean("solver.polish");
+  doc.validate_with([&] { options.validate(); }, {{"orbit_solver.grid", "solver.grid"},
+                                                  {"orbit_solver.time_tolerance", "solver.time_tolerance"},
+                                                  {"orbit_solver.edge", "solver.edge"}});
+  return scene;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
 
 struct OrbitFlags {
   std::string scene;
@@ -128,23 +151,7 @@ void run_orbit(const OrbitFlags& flags, const Invocation& /*invocation*/) {
   SceneDocument doc = load_scene(flags.scene, orbit_scene_schema(), flags.keys);
 
   const std::string name = scene_name(doc, "orbit");
-  const ps::OrbitParams base = read_orbit_params(doc);
-  const double gamma = doc.number("drive.amplitude");
-  // Beyond 2^32 H the flight between the plates is not resolved in double precision: the
-  // family evaluations lose the gap in Γ's rounding (1e16 found no orbit and blamed the fold).
-  doc.validate_with([&] {
-    core::require_non_negative("drive.amplitude", gamma);
-    core::require_resolved_gap(gamma, base.room);
-  });
-  const auto species = read_ps_species(doc, base);
-  ps::OrbitSolverOptions options;
-  options.grid = int(doc.integer("solver.grid"));
-  options.time_tolerance = doc.number("solver.time_tolerance");
-  options.edge = doc.number("solver.edge");
-  options.polish = doc.boolean("solver.polish");
-  doc.validate_with([&] { options.validate(); }, {{"orbit_solver.grid", "solver.grid"},
-                                                  {"orbit_solver.time_tolerance", "solver.time_tolerance"},
-                                                  {"orbit_solver.edge", "solver.edge"}});
+  const auto [base, gamma, species, options] = read_orbit_scene(doc);
 
   std::vector<SpeciesOrbits> all;
   for (const auto& s : species) {

@@ -40,7 +40,9 @@ using core::kNaN;
 const std::vector<std::string> kObservables = {"figure", "closed_form_error"};
 constexpr double kMaxAxisValues = 1e5;
 
-const TableSpec& map_scene_schema() {
+}  // namespace
+
+const TableSpec& windows_map_scene_schema() {
   static const TableSpec schema = [] {
     TableSpec root;
     root.keys = ps_root_keys("syncseg windows-map");
@@ -77,6 +79,8 @@ const TableSpec& map_scene_schema() {
   }();
   return schema;
 }
+
+namespace {
 
 struct MapFlags {
   std::string scene;
@@ -418,16 +422,14 @@ void print_closed_summary(const std::vector<ClosedFormRow>& rows, const std::vec
     }
 }
 
-// ---- the subcommand ------------------------------------------------------------------
+struct MapPhysics {
+  ps::OrbitParams base;
+  std::vector<PsSpecies> species;
+  AxisSpec axis;
+  ps::WindowOptions options;
+};
 
-void run_map(const MapFlags& flags, const Invocation& invocation) {
-  if (flags.scene_keys) {
-    std::cout << format_schema(map_scene_schema());
-    return;
-  }
-  SceneDocument doc = load_scene(flags.scene, map_scene_schema(), flags.keys, flags.observe, kObservables);
-
-  const std::string name = scene_name(doc, "windows_map");
+MapPhysics read_map_physics(const SceneDocument& doc) {
   const ps::OrbitParams base = read_orbit_params(doc);
   const auto species = read_ps_species(doc, base);
   const AxisSpec axis = read_axis(doc, base);
@@ -444,8 +446,20 @@ void run_map(const MapFlags& flags, const Invocation& invocation) {
   // An H axis replaces gap.H: the smallest H it takes bounds the search.
   const bool room_axis = axis.axis == ps::MapAxis::Room && !axis.values.empty();
   const double smallest_room = room_axis ? *std::min_element(axis.values.begin(), axis.values.end()) : base.room;
-  const ps::WindowOptions options =
-      read_window_options(doc, smallest_room, room_axis ? "the axis' smallest H" : "gap.H");
+  return {base, species, axis, read_window_options(doc, smallest_room, room_axis ? "the axis' smallest H" : "gap.H")};
+}
+
+// ---- the subcommand ------------------------------------------------------------------
+
+void run_map(const MapFlags& flags, const Invocation& invocation) {
+  if (flags.scene_keys) {
+    std::cout << format_schema(windows_map_scene_schema());
+    return;
+  }
+  SceneDocument doc = load_scene(flags.scene, windows_map_scene_schema(), flags.keys, flags.observe, kObservables);
+
+  const std::string name = scene_name(doc, "windows_map");
+  const auto [base, species, axis, options] = read_map_physics(doc);
   const bool figure = doc.has("observe.figure");
   const bool closed = doc.has("observe.closed_form_error");
   const bool closed_png = closed && doc.boolean("observe.closed_form_error.png");
@@ -494,6 +508,11 @@ void run_map(const MapFlags& flags, const Invocation& invocation) {
 }
 
 }  // namespace
+
+WindowsMapScene read_windows_map_scene(const SceneDocument& doc) {
+  auto [base, species, axis, options] = read_map_physics(doc);
+  return {base, std::move(species), axis.axis, std::move(axis.values), options};
+}
 
 void register_windows_map(CLI::App& app, const Invocation& invocation) {
   auto flags = std::make_shared<MapFlags>();

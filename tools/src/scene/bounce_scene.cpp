@@ -127,13 +127,8 @@ const TableSpec& bounce_scene_schema() {
   return schema;
 }
 
-BounceScene read_bounce_scene(const SceneDocument& doc) {
-  BounceScene scene;
-  scene.file = doc.file();
-  scene.name = scene_name(doc, "bounce");
-  scene.description = doc.string("description");
-
-  core::EnsembleSpec& e = scene.ensemble;
+core::EnsembleSpec read_bounce_ensemble(const SceneDocument& doc) {
+  core::EnsembleSpec e;
   e.plates.drive.amplitude = doc.number("drive.amplitude");
   e.plates.drive.frequency = doc.number("drive.frequency");
   e.plates.room = doc.number("gap.H");
@@ -162,6 +157,15 @@ BounceScene read_bounce_scene(const SceneDocument& doc) {
   if (double(e.bead_count()) > kMaxBeads)
     doc.fail("species", fmt::format("{} beads in all is out of range: allowed at most {}", e.bead_count(),
                                     format_number(kMaxBeads)));
+  return e;
+}
+
+BounceScene read_bounce_scene(const SceneDocument& doc) {
+  BounceScene scene;
+  scene.file = doc.file();
+  scene.name = scene_name(doc, "bounce");
+  scene.description = doc.string("description");
+  scene.ensemble = read_bounce_ensemble(doc);
 
   if (doc.has("observe.altitude")) scene.altitude = AltitudeRequest{doc.integer("observe.altitude.samples_per_period")};
   scene.impacts = doc.has("observe.impacts");

@@ -6,9 +6,11 @@
 // primary orbit's slowest transient, max|λ|^n, has decayed below the match tolerance;
 // then the final motion is classified.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -77,11 +79,22 @@ inline constexpr double kMaxAttractorProbes = 1e6;
 /// pass/fail change is bisected to `resolution` (absolute, in Γ). Holes narrower than the
 /// probe step can be missed; the report says so. `progress` (may be empty) is called with the
 /// fraction of the probes done (the bisections after them are a few checks each); it must not
-/// throw. ParameterError("attractor.probe_step") when the intervals would take more than
+/// throw. `stop` (may be null), set from another thread, abandons the scan before its next basin
+/// check with AttractorScanStopped: the way to stop it promptly (a Ctrl-C), since a check can
+/// take a fraction of a second and the bisections report no progress.
+/// ParameterError("attractor.probe_step") when the intervals would take more than
 /// kMaxAttractorProbes probes.
 AttractorWindow unique_attractor_window(const OrbitParams& params, const WindowReport& windows,
                                         const BasinOptions& basin = {}, double probe_step = 2e-3,
                                         double resolution = 2.5e-4,
-                                        const std::function<void(double)>& progress = {});
+                                        const std::function<void(double)>& progress = {},
+                                        const std::atomic<bool>* stop = nullptr);
+
+/// unique_attractor_window was stopped by its `stop` flag: there is no partial result.
+class AttractorScanStopped : public std::runtime_error {
+ public:
+  explicit AttractorScanStopped(int basin_checks);
+  int basin_checks;  ///< the checks done before the stop was seen
+};
 
 }  // namespace syncseg::ps

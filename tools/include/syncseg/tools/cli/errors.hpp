@@ -2,6 +2,7 @@
 // The two ways a run can fail, and the exit codes the program maps them to.
 
 #include <stdexcept>
+#include <string>
 
 namespace syncseg::tools {
 
@@ -20,6 +21,11 @@ class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// "<origin>: <text> is not a number as a scene file writes one (TOML's syntax, e.g. ...)":
+/// a flag's value (or a Python keyword's) that is not of its scene key's type (`integer`: an
+/// integer key). The one wording of it, for the CLI's flags and the Python module's keywords.
+InputError not_a_scene_number(const std::string& origin, const std::string& text, bool integer);
 
 /// A run that started and could not finish (an output could not be written, the engine
 /// reported a failure, gnuplot failed). Outputs of a failed run are never left behind.

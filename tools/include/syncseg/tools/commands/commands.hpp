@@ -6,10 +6,16 @@
 // leave it as InputError (bad input, exit 2) or RunError (exit 1). The Invocation (the
 // command line, for output headers) must outlive the parse.
 
+#include <vector>
+
 #include <CLI/CLI.hpp>
 
+#include "syncseg/ps_analysis/orbit_solver.hpp"
+#include "syncseg/ps_analysis/window_map.hpp"
 #include "syncseg/tools/io/run_info.hpp"
+#include "syncseg/tools/scene/ps_scene.hpp"
 #include "syncseg/tools/scene/schema.hpp"
+#include "syncseg/tools/scene/scene_document.hpp"
 
 namespace syncseg::tools {
 
@@ -23,9 +29,30 @@ const TableSpec& window_scene_schema();
 
 /// `syncseg orbit [scene.toml] [flags]`: every period-1 orbit at one Gamma.
 void register_orbit(CLI::App& app, const Invocation& invocation);
+/// The schema of a `syncseg orbit` scene, and what the subcommand reads from a checked one
+/// (the Python module's orbit() reads its keywords so, for the CLI's messages).
+const TableSpec& orbit_scene_schema();
+struct OrbitScene {
+  ps::OrbitParams base;  ///< f, H, g (each species sets its restitution)
+  double gamma = 0.0;
+  std::vector<PsSpecies> species;
+  ps::OrbitSolverOptions options;
+};
+OrbitScene read_orbit_scene(const SceneDocument& doc);
 
 /// `syncseg windows-map [scene.toml] [flags]`: the windows over f, H or g; Fig. 7; closed-form accuracy.
 void register_windows_map(CLI::App& app, const Invocation& invocation);
+/// The schema of a `syncseg windows-map` scene, and its physics as the subcommand reads a
+/// checked one (the Python module's window_map() and closed_forms() read their keywords so).
+const TableSpec& windows_map_scene_schema();
+struct WindowsMapScene {
+  ps::OrbitParams base;  ///< f, H, g (each species sets its restitution; the axis its parameter)
+  std::vector<PsSpecies> species;
+  ps::MapAxis axis = ps::MapAxis::Frequency;
+  std::vector<double> values;  ///< ascending, without repeats
+  ps::WindowOptions options;
+};
+WindowsMapScene read_windows_map_scene(const SceneDocument& doc);
 
 /// `syncseg fig3 [scene.toml] [flags]`: plate phases at the impacts against Gamma (paper Fig. 3).
 void register_fig3(CLI::App& app, const Invocation& invocation);

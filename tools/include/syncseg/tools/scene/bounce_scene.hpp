@@ -51,6 +51,9 @@ const TableSpec& bounce_scene_schema();
 /// Read a checked document (doc.check(bounce_scene_schema()) first). Physics parameters
 /// are validated by core's validate(); errors are InputError at the offending key.
 BounceScene read_bounce_scene(const SceneDocument& doc);
+/// Its physics and run alone (no outputs, so no output folder is checked): what the Python
+/// module's bounce() reads its keywords by.
+core::EnsembleSpec read_bounce_ensemble(const SceneDocument& doc);
 
 /// Every parameter of the run with its unit, for output headers.
 Metadata bounce_scene_metadata(const SceneDocument& doc, const BounceScene& scene);
