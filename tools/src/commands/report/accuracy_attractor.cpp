@@ -182,9 +182,7 @@ SectionSummary run_attractor(const AccuracyOptions& options, OutputBatch& batch)
   summary.lines.push_back(fmt::format("census over [{:.4f}, {:.4f}] every {} ({} starts x 2 distributions): {:.1f} s",
                                       lo, hi, step, starts, census_seconds));
   const std::string error_label = "fraction of census points misclassified";
-  write_work_precision(batch, options, summary.section,
-                       timed_section_metadata(options, summary.section, error_label), rows,
-                       {error_label, "wall seconds per unique_attractor_window call (one run)"});
+  write_timed_work_precision(batch, options, summary.section, rows, error_label, "wall seconds per unique_attractor_window call (one run)");
   // --full: the whole window (~0.18 wide) every 1e-4 with 10x the starts, against 0.008 every
   // 5e-4; the census is nearly all of the work, so the ratio applies to its share of the time.
   const double census_ratio = (0.18 / 1e-4) / (0.008 / 5e-4) * 10.0;

@@ -79,14 +79,15 @@ WorkPrecisionRow error_row(std::string method, double setting, std::int64_t repe
   return r;
 }
 
-Metadata timed_section_metadata(const AccuracyOptions& options, const std::string& section,
-                                const std::string& error_label) {
+void write_timed_work_precision(OutputBatch& batch, const AccuracyOptions& options, const std::string& section,
+                                const std::vector<WorkPrecisionRow>& rows, const std::string& error_label,
+                                const std::string& seconds_label) {
   Metadata m = section_metadata(options, section);
   m.push_back({"error", error_label, ""});
   m.push_back({"timing", fmt::format("median of {} blocks, each >= 0.01 s of calls, std::chrono::steady_clock",
                                      kTimingRepeats), "rows of repeats 1: one timed run"});
   m.push_back({"mode", options.full ? "full" : "default", ""});
-  return m;
+  write_work_precision(batch, options, section, std::move(m), rows, {error_label, seconds_label});
 }
 
 void finish_summary(SectionSummary& summary, const AccuracyOptions& options,

@@ -281,9 +281,7 @@ SectionSummary run_core_engine(const AccuracyOptions& options, OutputBatch& batc
     }
   }
   const std::string error_label = "max |t_impact - t_ref| / T over the run";
-  write_work_precision(batch, options, summary.section,
-                       timed_section_metadata(options, summary.section, error_label), rows,
-                       {error_label, "wall seconds per impact (median)"});
+  write_timed_work_precision(batch, options, summary.section, rows, error_label, "wall seconds per impact (median)");
   finish_summary(summary, options, section_start, 10.0);
   return summary;
 }
@@ -322,9 +320,7 @@ SectionSummary run_core_contact(const AccuracyOptions& options, OutputBatch& bat
                                       "time_error: {} of {} solves; other contact than the reference: {}",
                                       cases.size(), unbounded, cases.size() * kTolerances.size(), misses));
   const std::string error_label = "|t - t_ref| / T";
-  write_work_precision(batch, options, summary.section,
-                       timed_section_metadata(options, summary.section, error_label), rows,
-                       {error_label, "wall seconds per solve (median)"});
+  write_timed_work_precision(batch, options, summary.section, rows, error_label, "wall seconds per solve (median)");
   finish_summary(summary, options, section_start, 10.0);  // 1000 flights instead of 100
   return summary;
 }

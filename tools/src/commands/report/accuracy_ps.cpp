@@ -119,9 +119,7 @@ SectionSummary run_ps_orbit(const AccuracyOptions& options, OutputBatch& batch) 
   summary.lines.push_back(fmt::format("{} orbits (A and B inside their windows), each against its 50-digit root",
                                       cases.size()));
   const std::string error_label = "error of the stable orbit (see method)";
-  write_work_precision(batch, options, summary.section,
-                       timed_section_metadata(options, summary.section, error_label), rows,
-                       {error_label, "wall seconds per Gamma, all_orbits (median)"});
+  write_timed_work_precision(batch, options, summary.section, rows, error_label, "wall seconds per Gamma, all_orbits (median)");
   finish_summary(summary, options, section_start, 2.0);
   return summary;
 }
@@ -221,9 +219,7 @@ SectionSummary run_ps_window(const AccuracyOptions& options, OutputBatch& batch)
                                         spacing, seconds, last ? fmt::format("{:.5f}", *last) : "none", error, target));
   }
   const std::string error_label = "|Gamma_end - reference|";
-  write_work_precision(batch, options, summary.section,
-                       timed_section_metadata(options, summary.section, error_label), rows,
-                       {error_label, "wall seconds per find_windows call (median; brute force: one run)"});
+  write_timed_work_precision(batch, options, summary.section, rows, error_label, "wall seconds per find_windows call (median; brute force: one run)");
   finish_summary(summary, options, section_start, 4.0);  // the brute force's two finest grids
   return summary;
 }
@@ -289,9 +285,7 @@ SectionSummary run_ps_jacobian(const AccuracyOptions& options, OutputBatch& batc
   summary.lines.push_back(fmt::format("analytic D: max relative error {:.1e} over {} orbits", max_of(analytic),
                                       analytic.size()));
   const std::string error_label = "max |D - D_ref| / max |D_ref|";
-  write_work_precision(batch, options, summary.section,
-                       timed_section_metadata(options, summary.section, error_label), rows,
-                       {error_label, "wall seconds per D (median)"});
+  write_timed_work_precision(batch, options, summary.section, rows, error_label, "wall seconds per D (median)");
   finish_summary(summary, options, section_start, 2.0);
   return summary;
 }

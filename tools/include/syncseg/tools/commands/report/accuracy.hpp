@@ -95,9 +95,12 @@ double max_of(const std::vector<double>& values);
 WorkPrecisionRow error_row(std::string method, double setting, std::int64_t repeats, double seconds,
                            double error_median, double error_max, std::string reference);
 
-/// section_metadata plus the error's description and the timing rule of median_seconds_per_call.
-Metadata timed_section_metadata(const AccuracyOptions& options, const std::string& section,
-                                const std::string& error_label);
+/// write_work_precision for a section timed by median_seconds_per_call: the CSV header holds
+/// section_metadata, the error's description and the timing rule; the figure's axes are
+/// `error_label` (the same description) and `seconds_label`.
+void write_timed_work_precision(OutputBatch& batch, const AccuracyOptions& options, const std::string& section,
+                                const std::vector<WorkPrecisionRow>& rows, const std::string& error_label,
+                                const std::string& seconds_label);
 
 /// Closes a section's summary: its wall time since `start`, and its --full form's estimate as
 /// that time times `full_work_ratio` (the --full form's work over this run's; 1 under --full).
