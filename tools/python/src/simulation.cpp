@@ -372,22 +372,61 @@ class PySimulation {
   bool started_ = false;
 };
 
-edmd::SystemParams keyword_params(const std::vector<std::int64_t>& beads, const std::vector<std::string>& species,
-                                  const std::vector<double>& eps, const std::vector<std::vector<double>>& pairs,
-                                  double gamma, double f, double H, double g, double box, double tc, double roughness,
-                                  std::uint64_t seed, double initial_speed) {
-  const edmd::SystemParams p{.drive = {.amplitude = gamma, .frequency = f},
-                             .room = H,
-                             .gravity = g,
-                             .box = box,
-                             .restitution = {.species = species, .plate = eps, .pair = pairs},
-                             .counts = beads,
-                             .tc = tc,
-                             .roughness = roughness,
-                             .seed = seed,
-                             .initial_speed = initial_speed};
-  p.validate();
-  return p;
+// The keywords set a `syncseg simulate` scene's keys (None: the scene's default), read and
+// validated as the CLI reads that scene: its checks, its messages, the keyword as the origin.
+edmd::SystemParams keyword_params(py::object beads, py::object species, py::object eps, py::object pairs,
+                                  py::object gamma, py::object f, py::object H, py::object g, py::object box,
+                                  py::object tc, py::object roughness, py::object seed, py::object initial_speed) {
+  using Type = Keyword::Type;
+  const auto names = species.cast<std::vector<std::string>>();
+  const std::size_t n = names.size();
+  const auto count_of = [](const py::object& list) { return list.is_none() ? std::size_t(0) : py::len(list); };
+  for (const auto& [keyword, list] : {std::pair{"beads", beads}, std::pair{"eps", eps}})
+    if (!list.is_none() && count_of(list) != n)
+      throw py::value_error(fmt::format("species = {} names, {} = {} values: allowed one per species", n, keyword,
+                                        count_of(list)));
+  tools::SceneDocument doc = tools::SceneDocument::empty();
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::string table = "species." + names[s];
+    doc.ensure_table(table, "species");  // a species with no key of its own is still one
+    if (!beads.is_none()) set_keywords(doc, {{table + ".beads", "beads", beads[py::int_(s)], Type::Integer}});
+    if (!eps.is_none()) set_keywords(doc, {{table + ".restitution", "eps", eps[py::int_(s)]}});
+  }
+  if (!beads.is_none()) {
+    // The total too, so a message about it (more beads than the box holds) names `beads`,
+    // not the defaults; when it is 0 the CLI's own "every species has 0 beads" is raised.
+    std::int64_t total = 0;
+    for (std::size_t s = 0; s < n; ++s) total += beads[py::int_(s)].cast<std::int64_t>();  // integers: set above
+    if (total >= 1) doc.set("system.beads", total, "beads");
+  }
+  if (!pairs.is_none()) {
+    if (py::len(pairs) != n)
+      throw py::value_error(fmt::format("pairs = {} rows: allowed one row per species ({})", py::len(pairs), n));
+    for (std::size_t i = 0; i < n; ++i) {
+      const py::object row = pairs[py::int_(i)];
+      if (py::len(row) != n)
+        throw py::value_error(fmt::format("pairs[{}] = {} values: allowed one per species ({})", i, py::len(row), n));
+      for (std::size_t j = 0; j < i; ++j) {
+        const double upper = number_keyword(pairs[py::int_(j)][py::int_(i)], "pairs");
+        const double lower = number_keyword(row[py::int_(j)], "pairs");
+        if (upper != lower)
+          throw py::value_error(fmt::format("pairs[{0}][{1}] = {2} and pairs[{1}][{0}] = {3}: allowed a symmetric "
+                                            "matrix (one restitution per pair)", j, i, upper, lower));
+      }
+      for (std::size_t j = i; j < n; ++j)
+        set_keywords(doc, {{"pairs." + names[i] + names[j], "pairs", row[py::int_(j)]}});
+    }
+  }
+  for (const Keyword& k : {Keyword{"drive.amplitude", "gamma", gamma}, Keyword{"drive.frequency", "f", f},
+                           Keyword{"system.H", "H", H}, Keyword{"system.gravity", "g", g},
+                           Keyword{"system.box", "box", box}, Keyword{"system.tc", "tc", tc},
+                           Keyword{"system.roughness", "roughness", roughness},
+                           Keyword{"system.seed", "seed", seed, Type::Integer},
+                           Keyword{"system.initial_speed", "initial_speed", initial_speed}})
+    if (!k.value.is_none()) set_keywords(doc, {k});
+  const auto schema = tools::simulate_schema(names);  // the document points to it until it is read
+  doc.check(*schema);
+  return tools::read_simulate_system(doc);
 }
 
 }  // namespace
@@ -411,27 +450,29 @@ void register_simulation(py::module_& m) {
       "Read and check a `syncseg simulate` scene file as the CLI does (ValueError with its message).",
       py::arg("path"));
 
-  const edmd::SystemParams d;
   py::class_<PySimulation>(m, "Simulation", "The event-driven many-bead bilayer (edmd::Simulation).")
       .def(py::init([](std::shared_ptr<Scene> scene) { return std::make_unique<PySimulation>(std::move(scene)); }),
            py::arg("scene"))
-      .def(py::init([](const std::vector<std::int64_t>& beads, const std::vector<std::string>& species,
-                       const std::vector<double>& eps, const std::vector<std::vector<double>>& pairs, double gamma,
-                       double f, double H, double g, double box, double tc, double roughness, std::uint64_t seed,
-                       double initial_speed) {
+      .def(py::init([](py::object beads, py::object species, py::object eps, py::object pairs, py::object gamma,
+                       py::object f, py::object H, py::object g, py::object box, py::object tc, py::object roughness,
+                       py::object seed, py::object initial_speed) {
              return std::make_unique<PySimulation>(
                  keyword_params(beads, species, eps, pairs, gamma, f, H, g, box, tc, roughness, seed, initial_speed));
            }),
            // Not kw_only: pybind11 2.10 converts no keyword-only argument (an int for a float) in an overload.
-           py::arg("beads") = d.counts, py::arg("species") = d.restitution.species,
-           py::arg("eps") = d.restitution.plate, py::arg("pairs") = d.restitution.pair,
-           py::arg("gamma") = d.drive.amplitude, py::arg("f") = d.drive.frequency, py::arg("H") = d.room,
-           py::arg("g") = d.gravity, py::arg("box") = d.box, py::arg("tc") = d.tc, py::arg("roughness") = d.roughness,
-           py::arg("seed") = d.seed, py::arg("initial_speed") = d.initial_speed,
-           "Simulation(scene): a loaded scene's system and observers (run 0). Simulation(beads=..., ...): from the\n"
-           "fields of edmd::SystemParams: beads per species, species names, eps (bead-plate restitution per\n"
-           "species), pairs (bead-bead restitution matrix), gamma (bead diameters), f (1/time unit), H (bead\n"
-           "diameters), g, box L (bead diameters), tc (time units), roughness, seed, initial_speed.")
+           // None: the scene's default for that key (`syncseg simulate --scene-keys`).
+           py::arg("beads") = py::none(), py::arg("species") = std::vector<std::string>{"A", "B"},
+           py::arg("eps") = py::none(), py::arg("pairs") = py::none(), py::arg("gamma") = py::none(),
+           py::arg("f") = py::none(), py::arg("H") = py::none(), py::arg("g") = py::none(),
+           py::arg("box") = py::none(), py::arg("tc") = py::none(), py::arg("roughness") = py::none(),
+           py::arg("seed") = py::none(), py::arg("initial_speed") = py::none(),
+           "Simulation(scene): a loaded scene's system and observers (run 0). Simulation(beads=..., ...): the\n"
+           "system of a `syncseg simulate` scene with these keys (None: that key's default), read and checked as\n"
+           "the CLI reads it: beads per species (species.<name>.beads; None: system.beads shared), species names\n"
+           "(kept in the scene's order, by name), eps (bead-plate restitution per species), pairs (symmetric\n"
+           "bead-bead restitution matrix; None: eps on the diagonal, 0.7 across), gamma (bead diameters),\n"
+           "f (1/time unit), H (bead diameters), g, box L (bead diameters), tc (time units), roughness, seed,\n"
+           "initial_speed. ValueError with the CLI's message, the keyword standing for the key.")
       .def("add_observer", &PySimulation::add_observer, py::arg("name"),
            "Add an observer before the run (keyword-built simulations): 'segregation' (tile, interval, start,\n"
            "relabellings, threshold, mobility_bins, early_from, early_to, late_from, seed), 'plate_phases'\n"

@@ -142,10 +142,21 @@ class Simulation:
     time: float  # time units
     beads: int
     scene_file: Optional[str]
-    def __init__(self, scene: Scene = ..., beads: Sequence[int] = (1568, 1568), species: Sequence[str] = ("A", "B"),
-                 eps: Sequence[float] = (0.5, 0.8), pairs: Sequence[Sequence[float]] = ((0.5, 0.7), (0.7, 0.8)),
-                 gamma: float = 0.1, f: float = 50.0, H: float = 0.5, g: float = 980.0, box: float = 60.0,
-                 tc: float = 1e-5, roughness: float = 0.0, seed: int = 1, initial_speed: float = 30.0) -> None: ...
+    # Keywords: a `syncseg simulate` scene's keys; None is the key's default (in brackets).
+    def __init__(self, scene: Scene = ..., beads: Optional[Sequence[int]] = None,  # (1568, 1568): system.beads 3136 shared
+                 species: Sequence[str] = ("A", "B"),
+                 eps: Optional[Sequence[float]] = None,  # (0.5, 0.8)
+                 pairs: Optional[Sequence[Sequence[float]]] = None,  # ((0.5, 0.7), (0.7, 0.8))
+                 gamma: Optional[float] = None,  # 0.1 bead diameters
+                 f: Optional[float] = None,  # 50 per time unit
+                 H: Optional[float] = None,  # 0.5 bead diameters
+                 g: Optional[float] = None,  # 980
+                 box: Optional[float] = None,  # 60 bead diameters
+                 tc: Optional[float] = None,  # 1e-5 time units
+                 roughness: Optional[float] = None,  # 0
+                 seed: Optional[int] = None,  # 1
+                 initial_speed: Optional[float] = None  # 30
+                 ) -> None: ...
     def add_observer(self, name: str, **options: Any) -> None: ...
     def run_until(self, t: float) -> None: ...
     def observer(self, name: str) -> dict[str, Any]: ...

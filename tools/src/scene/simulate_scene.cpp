@@ -420,15 +420,11 @@ std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::st
   return std::make_shared<const TableSpec>(make_schema(species, flavour, observer_tables));
 }
 
-SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour,
-                                  const std::function<void(SimulateScene&)>& read_observers) {
-  const bool sweep = flavour == SceneFlavour::PhaseDiagram;
-  SimulateScene scene;
-  scene.file = doc.file();
-  scene.name = scene_name(doc, sweep ? "phase_diagram" : "simulate");
-  scene.description = doc.string("description");
-  scene.output_dir = scene_output_dir(doc, scene.name);
+namespace {
 
+// The system: [system], [drive] (not in a sweep: each point sets it), [species.*] and
+// [pairs], validated by edmd under the scene's keys; returns the [pairs] keys.
+PairKeys read_system(const SceneDocument& doc, bool sweep, SimulateScene& scene) {
   edmd::SystemParams& p = scene.system;
   p = edmd::paper_bilayer();
   p.geometry = edmd::Geometry::Bilayer;
@@ -443,9 +439,28 @@ SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour
     p.drive.amplitude = doc.number("drive.amplitude");
     p.drive.frequency = doc.number("drive.frequency");
   }
-
   read_species(doc, p);
-  const PairKeys pair_keys = read_pairs(doc, scene);
+  return read_pairs(doc, scene);
+}
+
+}  // namespace
+
+edmd::SystemParams read_simulate_system(const SceneDocument& doc) {
+  SimulateScene scene;
+  read_system(doc, false, scene);
+  return scene.system;
+}
+
+SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour,
+                                  const std::function<void(SimulateScene&)>& read_observers) {
+  const bool sweep = flavour == SceneFlavour::PhaseDiagram;
+  SimulateScene scene;
+  scene.file = doc.file();
+  scene.name = scene_name(doc, sweep ? "phase_diagram" : "simulate");
+  scene.description = doc.string("description");
+  scene.output_dir = scene_output_dir(doc, scene.name);
+
+  const PairKeys pair_keys = read_system(doc, sweep, scene);
   read_run(doc, sweep, scene);
 
   // Observers: their own tables, by their bindings.

@@ -96,4 +96,10 @@ std::shared_ptr<const TableSpec> simulate_scene_schema(const std::vector<std::st
 SimulateScene read_simulate_scene(const SceneDocument& doc, SceneFlavour flavour,
                                   const std::function<void(SimulateScene&)>& read_observers);
 
+/// Only the system a checked Simulate scene describes ([system], [drive], [species.*],
+/// [pairs]), read and validated as read_simulate_scene reads it, without the run, its
+/// outputs or its observers: so nothing about output folders is checked (the Python
+/// module's keyword-built Simulation).
+edmd::SystemParams read_simulate_system(const SceneDocument& doc);
+
 }  // namespace syncseg::tools
