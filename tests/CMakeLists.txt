@@ -30,11 +30,15 @@ function(syncseg_add_test name)
   # case: Catch runs nothing and exits 0. That must fail, not pass (it hid 11 cases until
   # 2026-12-18; test_case_names_check finds such names in the sources).
   set(unmatched FAIL_REGULAR_EXPRESSION "No test cases matched")
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "~[long]"
+  # Tag [full]: runs of tens of minutes (the 1e9-event run), labelled "full"; CI leaves them
+  # out (ctest -LE full), `ctest -L full` runs them.
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "~[long]~[full]"
                        PROPERTIES LABELS "${T_LABELS}" ${skip} ${unmatched})
   # (One label only: a list would be split into separate properties on the way.)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "[long]"
                        PROPERTIES LABELS long ${skip} ${unmatched})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "[full]"
+                       PROPERTIES LABELS full ${skip} ${unmatched})
 endfunction()
 
 # No TEST_CASE name with a ';' (see syncseg_add_test).

@@ -1,8 +1,9 @@
 // The stiff and extreme cases of `syncseg report stability` (issue 17), run through the same
 // case functions as the report (tools/report/stability_cases.hpp): one test case per group.
 // Each case must pass, and a case whose expectation is a refusal must be refused (a
-// core::ParameterError naming its bound), not run, not fail. The 1e9-event run is the full
-// report's only; the labelled-long test runs 1e7 events.
+// core::ParameterError naming its bound), not run, not fail. The labelled-long test runs
+// 1e7 events; the 1e9-event run (about 20 min) is the full report's and the one test
+// labelled `full`, which CI leaves out (ctest -L full runs it).
 
 #include <catch2/catch.hpp>
 
@@ -89,3 +90,16 @@ TEST_CASE("stability: multipliers near plus or minus 1 are flagged ill-condition
 TEST_CASE("stability: near-simultaneous events, the densest placement, N = 0, 1 and 2") { check_group("contacts"); }
 
 TEST_CASE("stability: a run of 1e7 events keeps energy and invariants", "[long]") { check_group("long"); }
+
+TEST_CASE("stability: a run of 1e9 events keeps energy and invariants", "[full]") {
+  std::size_t full_only = 0;
+  for (const Case* c : cases_in("long", true)) {
+    if (!c->full_only) continue;
+    ++full_only;
+    const Outcome o = run_case(*c, kBudgetScale);
+    INFO(c->name << " (" << c->parameters << "): expected " << c->expectation << "; " << o.report());
+    CHECK(o.status == Status::Pass);
+    CHECK(o.events >= kFullLongRunEvents);
+  }
+  CHECK(full_only == 1);
+}
