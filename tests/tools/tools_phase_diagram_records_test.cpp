@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "cli_workspace.hpp"
-#include "syncseg/tools/cli/text.hpp"
+#include "csv_table.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -41,21 +41,8 @@ relabellings = 19
 tile = 2
 )";
 
-using Table = std::vector<std::map<std::string, std::string>>;
-
-Table table(const fs::path& path) {
-  const auto rows = data_rows(read_all(path));
-  Table out;
-  if (rows.empty()) return out;
-  const auto header = syncseg::tools::split(rows[0], ',');
-  for (std::size_t k = 1; k < rows.size(); ++k) {
-    const auto fields = syncseg::tools::split(rows[k], ',');
-    std::map<std::string, std::string> row;
-    for (std::size_t c = 0; c < header.size() && c < fields.size(); ++c) row[header[c]] = fields[c];
-    out.push_back(row);
-  }
-  return out;
-}
+using Table = std::vector<syncseg_test::CsvRow>;
+const auto table = syncseg_test::csv_table;
 
 std::string run_key(const std::map<std::string, std::string>& row) {
   return row.at("f") + "," + row.at("gamma") + "," + row.at("run");
