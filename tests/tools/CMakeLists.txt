@@ -53,6 +53,11 @@ add_dependencies(tools_phase_diagram_test syncseg)
 syncseg_add_test(tools_phase_diagram_records_test SOURCES tools_phase_diagram_records_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_records_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_records_test syncseg)
+# Regression: the runs CSV's columns line names every column it has.
+syncseg_add_test(tools_regression_runs_columns_described_test SOURCES tools_regression_runs_columns_described_test.cpp
+                 LIBS syncseg_tools)
+target_include_directories(tools_regression_runs_columns_described_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_regression_runs_columns_described_test syncseg)
 # phase-diagram's grid axes of area fraction and H, end to end (against `syncseg window --H`).
 syncseg_add_test(tools_phase_diagram_axes_test SOURCES tools_phase_diagram_axes_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_axes_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
