@@ -93,6 +93,7 @@ add_library(syncseg_tools STATIC
   src/commands/simulate/outputs.cpp
   src/commands/simulate/simulate.cpp
   src/commands/phase_diagram.cpp
+  src/commands/phase_diagram/cost_model.cpp
   src/commands/phase_diagram/prediction.cpp
   src/commands/bench/bench.cpp
   src/commands/bench/contact_reference.cpp

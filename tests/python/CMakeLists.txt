@@ -1,7 +1,7 @@
 # The `syncseg` Python module's tests (pytest, one ctest entry per file so that ctest -j
 # spreads them), and the notebook-style example of data/python/, run as the README shows.
 # Without the module (not found, or under the sanitizers: tools/python/) they are skipped.
-set(syncseg_python_tests ps errors bounce simulation threads_and_signals install bench fig7_grid)
+set(syncseg_python_tests ps errors bounce simulation threads_and_signals install bench fig7_grid fig7_other_pieces)
 if(NOT TARGET syncseg_python)
   foreach(unit IN LISTS syncseg_python_tests ITEMS example)
     add_test(NAME python_${unit}_test COMMAND ${CMAKE_COMMAND} -E echo "syncseg Python module not built: skipped")

@@ -43,6 +43,18 @@ def test_window_attractor_level_equals_the_cli(cli, tmp_path):
     assert ours.basin_checks == theirs["basin_checks"]
 
 
+def test_other_stable_pieces_are_stable_orbits_the_levels_leave_out():
+    # At f = 30, B's family restabilises past a period-doubling gap (0.0574 .. 0.0775).
+    w = syncseg.window(eps=0.8, f=30, attractor=False)
+    assert len(w.other_stable) >= 1
+    piece = w.other_stable[0]
+    assert w.stable.high.gamma < piece.low.gamma
+    inside = 0.5 * (piece.low.gamma + piece.high.gamma)
+    assert syncseg.orbit(inside, eps=0.8, f=30).stable_count == 1
+    assert syncseg.orbit(0.5 * (w.stable.high.gamma + piece.low.gamma), eps=0.8, f=30).stable_count == 0
+    assert all(u.high.gamma <= piece.low.gamma for u in w.unique)  # no level counts it
+
+
 def test_window_ends_carry_their_orbit_and_multipliers():
     w = syncseg.window(eps=0.5, attractor=False)
     low = w.stable.low

@@ -45,6 +45,9 @@ add_dependencies(tools_simulate_test syncseg)
 syncseg_add_test(tools_regions_test SOURCES tools_regions_test.cpp LIBS syncseg_tools)
 # phase-diagram's prediction side on chosen windows, ratios and histories.
 syncseg_add_test(tools_phase_diagram_prediction_test SOURCES tools_phase_diagram_prediction_test.cpp LIBS syncseg_tools)
+# phase-diagram's expected run cost against the committed paper-size runs' events.
+syncseg_add_test(tools_phase_diagram_cost_model_test SOURCES tools_phase_diagram_cost_model_test.cpp LIBS syncseg_tools)
+target_include_directories(tools_phase_diagram_cost_model_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # `syncseg phase-diagram` end to end (bad scenes, predicted regions, threads, --resume).
 syncseg_add_test(tools_phase_diagram_test SOURCES tools_phase_diagram_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -164,6 +164,39 @@ TEST_CASE("window --json parses and carries ps::find_windows' own numbers") {
   CHECK(number_at(a, {"error"}) < 1e-14);
 }
 
+// At f = 30, B's primary orbit loses stability in a period doubling at Γ = 0.0574 and its
+// family is stable again from 0.0775 to 0.204, where the paper-size sweep finds B locked (97 %
+// of its impacts period-1 returns at Γ = 0.1). The window lists that piece; `orbit`, which
+// solves the orbit equations at one Γ and takes the stability from the multipliers there,
+// confirms each end from either side.
+TEST_CASE("window lists the stable pieces beyond the primary one and orbit confirms each end") {
+  const Workspace ws("ps_window_other_pieces");
+  const Result r = ws.run("window --eps 0.8 -f 30 --no-attractor -q");
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const auto at = r.out.find("other stable ");
+  REQUIRE(at != std::string::npos);
+  std::istringstream line(r.out.substr(at + std::string("other stable ").size()));
+  double low = 0.0, high = 0.0;
+  std::string less, gamma, less2;
+  line >> low >> less >> gamma >> less2 >> high;
+  REQUIRE(less == "<");
+  CHECK(low == Approx(0.0775).margin(5e-4));   // the orbit scan's 5e-4 grid
+  CHECK(high == Approx(0.2044).margin(5e-4));
+  constexpr double kStep = 1e-3;  // either side of an end, well beyond its 1e-15 error
+  const auto stable_count = [&](double g) {
+    const Result o = ws.run("orbit --eps 0.8 -f 30 --gamma " + fmt::format("{:.6f}", g));
+    REQUIRE(o.status == 0);
+    return o.out.find("1 stable and admissible") != std::string::npos ? 1
+           : o.out.find("0 stable and admissible") != std::string::npos ? 0 : -1;
+  };
+  CHECK(stable_count(low - kStep) == 0);
+  CHECK(stable_count(low + kStep) == 1);
+  CHECK(stable_count(0.5 * (low + high)) == 1);
+  CHECK(stable_count(high - kStep) == 1);
+  CHECK(stable_count(high + kStep) == 0);
+}
+
 TEST_CASE("window: a range without a window is a message and exit 0") {
   const Workspace ws("ps_window_none");
   const Result r = ws.run("window --eps 0.5 --gamma-range 0.001,0.04 -q");

@@ -60,6 +60,7 @@ class WindowResult:
     eps: float
     stable: Optional[GammaInterval]
     unique: list[GammaInterval]
+    other_stable: list[GammaInterval]
     attractor: Optional[list[AttractorInterval]]
     basin_checks: int
     closed: ClosedFormWindow

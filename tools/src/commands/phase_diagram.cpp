@@ -52,6 +52,7 @@
 #include "syncseg/tools/cli/signals.hpp"
 #include "syncseg/tools/cli/text.hpp"
 #include "syncseg/tools/commands/commands.hpp"
+#include "syncseg/tools/commands/phase_diagram/cost_model.hpp"
 #include "syncseg/tools/commands/phase_diagram/prediction.hpp"
 #include "syncseg/tools/figures/regions.hpp"
 #include "syncseg/tools/io/csv.hpp"
@@ -209,17 +210,11 @@ Task task_of(const std::string& payload) {
 }
 
 // A run's expected cost, to hand out the long runs first (only the order depends on it):
-// events grow with f (impacts per period) and with the layer's agitation Γω²/g. Fitted to
-// the events of 12 runs (60 beads to t = 0.5, f = 20 .. 200 x Γ = 0.05 .. 0.3; README,
-// "Sweeps on many machines"): events ∝ f^0.22 (1 + Γω²/g)^0.32, each run within 1.32x;
-// and in proportion to the beads (relative to the scene's, so a grid without an area-fraction
-// axis has the costs, and so the order and the shards, it had before the axis).
-constexpr double kFrequencyExponent = 0.22, kAgitationExponent = 0.32;
+// cost_model.hpp's, in proportion to the beads (relative to the scene's, so a grid without an
+// area-fraction axis has the costs, and so the order and the shards, it had before the axis).
 double expected_cost(const Task& t, const edmd::SystemParams& system) {
-  const double omega = 2.0 * std::numbers::pi * t.frequency;
-  const double agitation = system.gravity > 0.0 ? t.amplitude * omega * omega / system.gravity : 0.0;
   const double beads = t.area_fraction / area_fraction_of(system);
-  return std::pow(t.frequency, kFrequencyExponent) * std::pow(1.0 + agitation, kAgitationExponent) * beads;
+  return expected_run_cost(t.frequency, t.amplitude, system.gravity) * beads;
 }
 
 struct RunResult {
