@@ -65,6 +65,10 @@ add_dependencies(tools_regression_runs_columns_described_test syncseg)
 syncseg_add_test(tools_phase_diagram_axes_test SOURCES tools_phase_diagram_axes_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_axes_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tools_phase_diagram_axes_test syncseg)
+# The committed paper-size sweep against what its checkpoint gives this build (long).
+syncseg_add_test(tools_phase_diagram_reference_test SOURCES tools_phase_diagram_reference_test.cpp LIBS syncseg_tools SKIP_RETURN_CODE 77)  # 77: gnuplot missing
+target_include_directories(tools_phase_diagram_reference_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tools_phase_diagram_reference_test syncseg)
 # The reduced sweep of simulation against the prediction (long: Release CI only).
 syncseg_add_test(tools_phase_diagram_regression_test SOURCES tools_phase_diagram_regression_test.cpp LIBS syncseg_tools)
 target_include_directories(tools_phase_diagram_regression_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
