@@ -410,6 +410,13 @@ std::string WindowEnd::describe() const {
   return out.str();
 }
 
+std::vector<GammaInterval> WindowReport::other_stable() const {
+  std::vector<GammaInterval> other;
+  for (const auto& piece : pieces)
+    if (!piece.primary) other.push_back({piece.low, piece.high});
+  return other;
+}
+
 std::string WindowReport::report() const {
   std::ostringstream out;
   out.precision(12);

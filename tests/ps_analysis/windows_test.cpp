@@ -297,6 +297,28 @@ TEST_CASE("brute force: core's engine shows a single period-1 phase exactly insi
                        << " Gamma values inside the unique window also have a riding/chattering bead");
 }
 
+// B (ε = 0.8) at f = 30: the primary orbit period-doubles at Γ = 0.0574 and the family is
+// stable again from 0.0775; other_stable() is every non-primary piece, ordered by Γ, and
+// all_orbits (the orbit equations solved at one Γ) finds a stable orbit inside each piece and
+// none in the gap below the first.
+TEST_CASE("other_stable: the non-primary pieces, each holding a stable orbit of all_orbits", "[windows]") {
+  OrbitParams p = species_a(30.0);
+  p.restitution = 0.8;
+  const WindowReport w = find_windows(p);
+  const auto other = w.other_stable();
+  REQUIRE(w.stable);
+  REQUIRE(other.size() == std::size_t(std::count_if(w.pieces.begin(), w.pieces.end(),
+                                                     [](const StablePiece& s) { return !s.primary; })));
+  REQUIRE_FALSE(other.empty());
+  for (std::size_t k = 0; k < other.size(); ++k) {
+    INFO("piece " << k << ": " << other[k].low.gamma << " .. " << other[k].high.gamma);
+    if (k > 0) CHECK(other[k - 1].high.gamma <= other[k].low.gamma);
+    CHECK(all_orbits(p, 0.5 * (other[k].low.gamma + other[k].high.gamma)).stable_count() >= 1);
+  }
+  CHECK(w.stable->high.gamma < other.front().low.gamma);
+  CHECK(all_orbits(p, 0.5 * (w.stable->high.gamma + other.front().low.gamma)).stable_count() == 0);
+}
+
 TEST_CASE("a range with no window is reported empty, without NaN", "[windows]") {
   WindowOptions o;
   o.gamma_low = 0.5;

@@ -218,12 +218,7 @@ void register_ps(py::module_& m) {
       .def_property_readonly("unique", [](const WindowResult& r) { return r.windows.unique; },
                              "level 2: the unique period-1 intervals")
       .def_property_readonly("other_stable",
-                             [](const WindowResult& r) {
-                               std::vector<ps::GammaInterval> other;
-                               for (const auto& piece : r.windows.pieces)
-                                 if (!piece.primary) other.push_back({piece.low, piece.high});
-                               return other;
-                             },
+                             [](const WindowResult& r) { return r.windows.other_stable(); },
                              "the stable pieces of the period-1 family beyond the primary orbit's, which no "
                              "level counts (e.g. the family restabilised past a period-doubling gap)")
       .def_property_readonly("attractor",

@@ -121,13 +121,12 @@ void print_text(const WindowRun& run) {
     fmt::print("  {:<18} {:.12g} < Γ < {:.12g}\n", "stable", w.stable->low.gamma, w.stable->high.gamma);
     if (w.unique.empty()) fmt::print("  {:<18} none (another stable period-1 orbit throughout)\n", "unique period-1");
     for (const auto& u : w.unique) fmt::print("  {:<18} {:.12g} < Γ < {:.12g}\n", "unique period-1", u.low.gamma, u.high.gamma);
-    // The stable pieces beyond the primary orbit's, which neither level above counts (the
-    // paper's windows are the primary's): e.g. the primary family restabilised past a
-    // period-doubling gap, where a bead locks all the same.
-    for (const auto& piece : w.pieces) {
-      if (piece.primary) continue;
+    // The pieces no level counts (WindowReport::other_stable), and whether another stable
+    // orbit (the primary's or another piece's) coexists with each.
+    for (const auto& piece : w.other_stable()) {
       const bool alone = std::none_of(w.pieces.begin(), w.pieces.end(), [&](const ps::StablePiece& other) {
-        return &other != &piece && other.low.gamma < piece.high.gamma && piece.low.gamma < other.high.gamma;
+        const bool itself = other.low.gamma == piece.low.gamma && other.high.gamma == piece.high.gamma;
+        return !itself && other.low.gamma < piece.high.gamma && piece.low.gamma < other.high.gamma;
       });
       fmt::print("  {:<18} {:.12g} < Γ < {:.12g}  (not the primary orbit's piece: {} at its low end, {} at its high "
                  "end; {})\n",

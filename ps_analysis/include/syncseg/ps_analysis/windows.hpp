@@ -67,6 +67,10 @@ struct WindowReport {
   std::vector<GammaInterval> unique;      ///< level 2: where it is the only stable period-1 orbit
   double max_error = 0.0;                 ///< largest boundary error in Γ
   int orbit_evaluations = 0;
+  /// The stable pieces beyond the primary orbit's, ordered by Γ, which neither level counts
+  /// (the paper's windows are the primary's): e.g. the primary family restabilised past a
+  /// period-doubling gap, where a bead locks all the same.
+  std::vector<GammaInterval> other_stable() const;
   std::string report() const;
 };
 
